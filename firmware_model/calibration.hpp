@@ -1,0 +1,51 @@
+// What `recoat calibrate` fits and the real-time predictor loads: the reduced core's free
+// parameters and the fast fitted tier, both fitted to full-engine runs over a design of
+// experiments (docs/accuracy.md).
+//
+// A plain struct of numbers: the file format (JSON, versioned) is read and written at the edge,
+// by sim/calibration/calibration_file.hpp; this layer only uses the numbers.
+#pragma once
+
+#include "firmware_model/predictor.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace recoat::firmware {
+
+// Bump when the file's layout changes.
+inline constexpr int kCalibrationFormatVersion = 1;
+// Bump when the reduced core's physics or the fitted tier's basis change: a calibration made
+// for another model version describes a different model and is refused.
+inline constexpr int kRealtimeModelVersion = 1;
+
+// Basis of the fitted tier: porosity = sum_k c_k * phi_k(commands).
+inline constexpr int kFitTerms = 6;
+
+// phi = (1, v/v0, (v/v0)^2, Gamma, h/h0, silica fraction) with v0 = 160 mm/s, h0 = 0.28 mm
+// (the reference study's point) and Gamma = A (2 pi f)^2 / g, the vibration's peak acceleration
+// in g. Speed and vibration are the pass-length-weighted means over the segments.
+std::array<double, kFitTerms> fit_basis(const LayerCommands& commands);
+
+struct Calibration {
+  int format_version = kCalibrationFormatVersion;
+  int model_version = kRealtimeModelVersion;
+  bool valid = false;             // false: nothing loaded (the predictor then has no fitted tier)
+
+  // The fast tier.
+  std::array<double, kFitTerms> fitted_coefficients{};
+  double fitted_residual_sd = 0;  // over the calibration points, porosity fraction
+
+  // The reduced core's free parameters.
+  // Shape stand-in: the rolling friction the silica spheres carry in place of the clumps' shape.
+  double silica_rolling_friction = 0.15;
+  // Full-engine porosity ~ offset + scale * window porosity (least squares over the points).
+  double window_offset = 0;
+  double window_scale = 1;
+  double window_residual_sd = 0;  // of the mapped window porosity against the full engine
+
+  int points = 0;                 // full-engine points the fit used
+  std::uint64_t settings_hash = 0;  // the WindowSettings the window map was fitted for
+};
+
+}  // namespace recoat::firmware

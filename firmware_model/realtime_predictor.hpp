@@ -1,0 +1,50 @@
+// The real-time predictor: the window DEM (window_dem.hpp) behind a fidelity ladder.
+//
+// Rungs, cheapest first (predictor.hpp, Fidelity):
+//  - fitted: the calibration's fast tier, microseconds, no particles;
+//  - window_dem: the reduced-order DEM at this predictor's WindowSettings, its raw porosity
+//    mapped through the calibration (offset + scale) when one is loaded.
+// Before it starts, the ladder estimates the window's cost from the particle-steps it needs and
+// the rate measured on earlier calls (and at construction); if that does not fit in the
+// deadline it answers from the fitted tier and says why. The window itself stops at the
+// deadline: with at least one measured bin it returns that (with its larger uncertainty),
+// otherwise the fitted tier. Without a calibration and without time, it returns Fidelity::none
+// with deadline_met = true and the reason: it never overruns silently.
+//
+// Firmware rules: memory reserved at construction; predict() does not allocate or throw.
+#pragma once
+
+#include "firmware_model/calibration.hpp"
+#include "firmware_model/window_dem.hpp"
+
+namespace recoat::firmware {
+
+class RealtimePredictor final : public Predictor {
+ public:
+  // `calibration.valid == false` is allowed: the window then reports its raw porosity and
+  // there is no fitted tier. A calibration for other settings or another model version is the
+  // caller's to refuse (sim/calibration/calibration_file.hpp does, at load).
+  RealtimePredictor(const WindowSettings& settings, const Calibration& calibration,
+                    const SandAndMachine& sand = {});
+
+  Prediction predict(const LayerCommands& commands, double deadline_s) override;
+  void reset_job() override { window_.reset_job(); }
+  const char* name() const override { return "realtime"; }
+
+  // The raw window run (no calibration map, no ladder), for calibration and `recoat pareto`.
+  WindowResult run_window(const LayerCommands& commands, double silica_rolling_friction, double deadline_s);
+
+  // The fitted tier on its own.
+  Prediction predict_fitted(const LayerCommands& commands) const;
+
+  const Calibration& calibration() const { return calibration_; }
+  // Seconds per mobile particle-step, as measured so far (the ladder's cost model).
+  double seconds_per_particle_step() const { return seconds_per_particle_step_; }
+
+ private:
+  Calibration calibration_;
+  WindowDem window_;
+  double seconds_per_particle_step_ = 2e-7;
+};
+
+}  // namespace recoat::firmware
