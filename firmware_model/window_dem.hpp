@@ -25,6 +25,7 @@
 // random number generator).
 #pragma once
 
+#include "firmware_model/contact/hertz_mindlin.hpp"
 #include "firmware_model/predictor.hpp"
 
 #include <chrono>
@@ -91,6 +92,7 @@ struct WindowResult {
   std::uint64_t steps = 0;
   std::uint64_t particle_steps = 0;  // mobile spheres x steps
   int peak_spheres = 0;
+  int lost_ahead = 0;             // grains pushed out of the window's front (should be 0)
   double time_step_s = 0;
 };
 
@@ -116,52 +118,81 @@ class WindowDem {
   const SandAndMachine& sand() const { return sand_; }
 
  private:
-  struct Sphere;  // defined in window_dem.cpp
-  void clear() noexcept;
-  bool add_floor(const LayerCommands& c) noexcept;
-  bool feed(double y_blade, double t_s, double silica_number_fraction) noexcept;
-  void find_contacts() noexcept;
-  void compute_forces(double y_blade, double vib_y, double vib_vy, double h_m, double dt) noexcept;
+  static constexpr int kSlots = 16;              // tangential springs per sphere (partners above it)
+  static constexpr int kWalls = 3;               // blade, hopper front wall, platform
+  static constexpr double kPourSpeed_m_s = 0.3;  // fed grains enter falling at this speed
+  static constexpr std::uint64_t kRebuildSteps = 32;
+  struct Recoater {
+    double y_front;  // the blade's front face, m (vibration included)
+    double vy;       // its velocity, m/s
+  };
+  double uniform() noexcept;
+  double draw_diameter_m() noexcept;
+  int add_sphere(double x, double y, double z, double r, std::uint8_t material, std::uint8_t state) noexcept;
+  void make_floor_tile(double tile_length_m) noexcept;
+  void place_substrate(double y_to) noexcept;
+  void sort_tile() noexcept;
+  int cell_index(double x, double y, double z) const noexcept;
+  void build_grid(double y_blade) noexcept;
+  bool overlaps_any(double x, double y, double z, double r) const noexcept;
+  void feed(double y_front, double vy_recoater) noexcept;
+  void find_pairs() noexcept;
+  double* pair_spring(int i, int j) noexcept;
+  void compute_forces(const Recoater& recoater, double dt) noexcept;
   void integrate(double dt) noexcept;
-  void retire(double y_blade, double h_m, double y_measure_from, double y_measure_to) noexcept;
-  bool step_segment(const LayerCommands& c, int segment, double silica_rolling_friction,
-                    std::chrono::steady_clock::time_point deadline, WindowResult& r) noexcept;
+  void retire(double y_back, bool measuring) noexcept;
 
   SandAndMachine sand_;
   WindowSettings settings_;
-  // Structure of arrays, capacity each. Index order is insertion order (deterministic).
-  std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;  // position, velocity, spin
+  contact::PairLaw<double> grain_law_{}, steel_law_{};
+  double dt_ = 0;
+  // Spheres, structure of arrays, `capacity` each; index order is insertion order.
+  std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;
   std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
   std::vector<double> radius_, inv_mass_, inv_inertia_;
-  std::vector<std::uint8_t> kind_;     // 0 ceramsite, 1 silica, 2 floor (fixed), 3 frozen
+  std::vector<std::uint8_t> material_, state_;
   int count_ = 0;
-  // Contact history: up to kSlots tangential springs per sphere, for partners of higher index.
-  static constexpr int kSlots = 14;
-  std::vector<int> slot_partner_;      // capacity * kSlots, -1 = free
-  std::vector<double> slot_xi_;        // capacity * kSlots * 3
+  // Contact history: per sphere, kSlots springs of pairs with a partner of higher index.
+  std::vector<int> slot_partner_;
   std::vector<std::uint8_t> slot_used_;
-  std::vector<int> wall_slot_;         // per sphere: springs for blade, wall, platform (3 each)
+  std::vector<double> slot_xi_;
+  std::vector<std::uint8_t> wall_used_;
   std::vector<double> wall_xi_;
-  // Cell grid over the window (x periodic), rebuilt each step.
-  std::vector<int> cell_head_, next_in_cell_;
+  std::vector<int> remap_;
+  // Cell grid moving with the blade (x periodic).
+  std::vector<int> cell_head_, next_in_cell_, cell_of_;
   int cells_x_ = 0, cells_y_ = 0, cells_z_ = 0;
-  double cell_m_ = 0, grid_y0_ = 0, grid_z0_ = 0;
-  // Contacts found this step: pairs (i, j) with i < j.
+  double cell_m_ = 0, cell_x_m_ = 0, width_m_ = 0, grid_y0_ = 0;
+  double behind_m_ = 0, ahead_m_ = 0, bottom_m_ = 0, top_m_ = 0;
+  // Pairs within the Verlet distance at the last list build, i < j.
   std::vector<int> pair_i_, pair_j_;
   int pairs_ = 0;
-  // The previous layer's deposit, kept as the next layer's substrate.
+  // Verlet list state.
+  std::vector<double> built_x_, built_y_, built_z_;
+  double skin_m_ = 0, max_move2_ = 0;
+  std::uint64_t built_at_ = 0;
+  bool list_valid_ = false;
+  // The substrate tile, repeated along y: z relative to the plane z = -h of this layer.
+  std::vector<double> tile_x_, tile_y_, tile_z_, tile_r_;
+  std::vector<std::uint8_t> tile_material_;
+  int tile_count_ = 0, tile_next_ = 0;
+  double tile_length_m_ = 0, next_tile_y_ = 0, platform_z_ = 0;
+  // The last measured stretch of this layer, kept as the next layer's substrate.
   std::vector<double> deposit_x_, deposit_y_, deposit_z_, deposit_r_;
+  std::vector<std::uint8_t> deposit_material_;
   int deposit_count_ = 0;
-  bool have_previous_deposit_ = false;
-  // Measuring bins along the travel: solid volume in the slab, per bin.
+  double deposit_length_m_ = 0, previous_thickness_m_ = 0;
+  bool have_previous_deposit_ = false, record_deposit_ = false;
+  // Measuring.
   std::vector<double> bin_volume_m3_;
-  double measure_y0_ = 0;
-  int bins_used_ = 0;
-  std::uint64_t random_counter_ = 0;
-  double time_s_ = 0;
-  double dt_ = 0;
-  double material_rolling_[2] = {0, 0};
-  bool overflow_ = false;
+  double measure_y0_ = 0, thickness_m_ = 0;
+  int bin_base_ = 0, bins_in_segment_ = 0;
+  // Run state.
+  std::uint64_t random_key_ = 0, random_counter_ = 0;
+  double time_s_ = 0, cruise_y_ = 0, silica_number_fraction_ = 0;
+  double rolling_[2] = {0, 0};
+  int lost_ahead_ = 0;
+  bool overflow_ = false, diverged_ = false;
 };
 
 }  // namespace recoat::firmware

@@ -1,0 +1,757 @@
+// The reduced-order DEM core (window_dem.hpp): spheres in a window travelling with the blade.
+#include "firmware_model/window_dem.hpp"
+
+#include "firmware_model/contact/hertz_mindlin.hpp"
+#include "firmware_model/contact/rolling_resistance.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace recoat::firmware {
+namespace {
+
+using V3 = contact::Vector3<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+// splitmix64 (Steele, Lea & Flood, OOPSLA 2014): a counter-based generator, so a run's random
+// numbers depend only on the seed and how many were drawn, never on timing.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Volume of a sphere of radius r centred at height zc inside the slab z0 < z < z1: the sphere
+// minus the caps cut off above z1 and below z0 (cap of height a: pi a^2 (3r - a) / 3).
+double sphere_slab_volume(double r, double zc, double z0, double z1) {
+  const double full = 4.0 / 3.0 * kPi * r * r * r;
+  auto cap = [&](double a) {
+    a = std::clamp(a, 0.0, 2 * r);
+    return kPi * a * a * (3 * r - a) / 3.0;
+  };
+  const double above = cap(zc + r - z1);  // part above the slab's top
+  const double below = cap(z0 - (zc - r));
+  return std::max(0.0, full - above - below);
+}
+
+// Closest point of the half-plane {y = y_plane, z >= z_edge} (a plate edge-on, x unbounded) to
+// (y, z), returned as (dy, dz) from the point to the sphere centre.
+inline void plate_offset(double y, double z, double y_plane, double z_edge, double& dy, double& dz) {
+  dy = y - y_plane;
+  dz = z < z_edge ? z - z_edge : 0.0;
+}
+
+// Closest point of the blade's cross-section {y0 <= y <= y1, z >= z_edge}.
+inline void blade_offset(double y, double z, double y0, double y1, double z_edge, double& dy, double& dz) {
+  const double cy = std::clamp(y, y0, y1);
+  const double cz = std::max(z, z_edge);
+  dy = y - cy;
+  dz = z - cz;
+}
+
+enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
+enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
+enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
+
+}  // namespace
+
+std::uint64_t WindowSettings::hash() const {
+  // FNV-1a over the fields' bytes, field by field (no padding bytes read).
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](const void* p, std::size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  };
+  for (double v : {width_mm, feed_height_mm, active_behind_mm, frozen_behind_mm, warmup_mm, measure_mm, bin_mm,
+                   stiffness_factor, step_fraction, particle_scale, prefeed_s})
+    mix(&v, sizeof v);
+  mix(&capacity, sizeof capacity);
+  mix(&seed, sizeof seed);
+  return h;
+}
+
+WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand_(sand), settings_(s) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("window settings: ") + name + " = " + std::to_string(v) +
+                                  " must be a positive number");
+  };
+  positive(s.width_mm, "width_mm");
+  positive(s.feed_height_mm, "feed_height_mm");
+  positive(s.active_behind_mm, "active_behind_mm");
+  positive(s.frozen_behind_mm, "frozen_behind_mm");
+  positive(s.measure_mm, "measure_mm");
+  positive(s.bin_mm, "bin_mm");
+  positive(s.stiffness_factor, "stiffness_factor");
+  positive(s.step_fraction, "step_fraction");
+  positive(s.particle_scale, "particle_scale");
+  if (!(s.warmup_mm >= 0)) throw std::invalid_argument("window settings: warmup_mm must be >= 0");
+  if (!(s.prefeed_s >= 0)) throw std::invalid_argument("window settings: prefeed_s must be >= 0");
+  if (s.step_fraction > 0.5)
+    throw std::invalid_argument("window settings: step_fraction = " + std::to_string(s.step_fraction) +
+                                " is above 0.5 of the Rayleigh time (unstable)");
+  const double d_max_mm = sand.max_diameter_mm * s.particle_scale;
+  // A sphere must not touch two images of another across the periodic width.
+  if (s.width_mm < 2.2 * d_max_mm)
+    throw std::invalid_argument("window settings: width_mm = " + std::to_string(s.width_mm) +
+                                " is below 2.2 largest scaled diameters (" + std::to_string(2.2 * d_max_mm) + " mm)");
+  if (s.capacity < 100 || s.capacity > 1000000)
+    throw std::invalid_argument("window settings: capacity = " + std::to_string(s.capacity) +
+                                " is outside 100 .. 1000000");
+  if (s.measure_mm / s.bin_mm > 4096) throw std::invalid_argument("window settings: more than 4096 bins");
+
+  const std::size_t n = std::size_t(s.capacity);
+  for (auto* a : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &wx_, &wy_, &wz_, &fx_, &fy_, &fz_, &tx_, &ty_, &tz_, &radius_,
+                  &inv_mass_, &inv_inertia_})
+    a->assign(n, 0.0);
+  material_.assign(n, 0);
+  state_.assign(n, 0);
+  slot_partner_.assign(n * kSlots, -1);
+  slot_used_.assign(n * kSlots, 0);
+  slot_xi_.assign(n * kSlots * 3, 0.0);
+  wall_used_.assign(n * kWalls, 0);
+  wall_xi_.assign(n * kWalls * 3, 0.0);
+  next_in_cell_.assign(n, -1);
+  for (auto* a : {&built_x_, &built_y_, &built_z_}) a->assign(n, 0.0);
+  cell_of_.assign(n, 0);
+  remap_.assign(n, -1);
+  for (auto* a : {&deposit_x_, &deposit_y_, &deposit_z_, &deposit_r_}) a->assign(n, 0.0);
+  deposit_material_.assign(n, 0);
+  tile_count_ = 0;
+  for (auto* a : {&tile_x_, &tile_y_, &tile_z_, &tile_r_}) a->assign(n, 0.0);
+  tile_material_.assign(n, 0);
+  bin_volume_m3_.assign(std::size_t(std::ceil(s.measure_mm / s.bin_mm)) * kMaxSegments + kMaxSegments, 0.0);
+
+  // The grid: cells at least one largest diameter wide, across the whole periodic width when it
+  // holds fewer than three (so no pair is found twice through the wrap).
+  // Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt when a grain
+  // has moved half the skin (the usual rule, e.g. Allen & Tildesley, Computer Simulation of
+  // Liquids, 2nd ed. 2017, §5.3). 0.15 of the largest diameter.
+  skin_m_ = 0.15 * d_max_mm * 1e-3;
+  cell_m_ = (d_max_mm * 1e-3 + skin_m_) * 1.0001;
+  width_m_ = s.width_mm * 1e-3;
+  cells_x_ = int(std::floor(width_m_ / cell_m_));
+  if (cells_x_ < 3) cells_x_ = 1;
+  cell_x_m_ = width_m_ / cells_x_;
+  // Along y: from behind the frozen zone to the pile's front; along z: the platform of two
+  // stacked layers up to the feed column's top. Sizes fixed at construction (max thickness 1 mm).
+  behind_m_ = (sand.blade_thickness_mm + s.active_behind_mm + s.frozen_behind_mm) * 1e-3 + 2 * cell_m_;
+  ahead_m_ = (sand.slot_width_mm + 2.5) * 1e-3;
+  cells_y_ = int(std::ceil((behind_m_ + ahead_m_) / cell_m_)) + 1;
+  bottom_m_ = -2.2e-3 - 2 * cell_m_;  // below two 1 mm layers
+  top_m_ = (sand.slot_height_mm + s.feed_height_mm) * 1e-3 + 3 * cell_m_;
+  cells_z_ = int(std::ceil((top_m_ - bottom_m_) / cell_m_)) + 1;
+  cell_head_.assign(std::size_t(cells_x_) * cells_y_ * cells_z_, -1);
+  pair_i_.assign(n * 10, 0);
+  pair_j_.assign(n * 10, 0);
+
+  // Time step: a fraction of the Rayleigh time of the smallest (scaled) grain at the softened
+  // modulus (PHYSICS.md §3; the same rule as the full engine).
+  const double r_min = 0.5e-3 * sand.min_diameter_mm * s.particle_scale;
+  const double rho_min = std::min(sand.silica_density_kg_m3, sand.ceramsite_density_kg_m3);
+  dt_ = s.step_fraction * contact::rayleigh_time(r_min, rho_min, sand.youngs_modulus_Pa * s.stiffness_factor,
+                                                 sand.poisson_ratio);
+  // Pair laws: grain-grain (the same for both sands but for rolling friction, set per run) and
+  // grain-steel.
+  const double E = sand.youngs_modulus_Pa * s.stiffness_factor, nu = sand.poisson_ratio;
+  grain_law_ = contact::make_pair_law(contact::effective_youngs_modulus(E, nu, E, nu),
+                                      contact::effective_shear_modulus(E, nu, E, nu), sand.restitution,
+                                      sand.sliding_friction, 0.0);
+  const double Es = sand.steel_youngs_modulus_Pa, nus = sand.steel_poisson_ratio;
+  steel_law_ = contact::make_pair_law(contact::effective_youngs_modulus(E, nu, Es, nus),
+                                      contact::effective_shear_modulus(E, nu, Es, nus), sand.restitution,
+                                      sand.steel_sliding_friction, 0.0);
+}
+
+double WindowDem::uniform() noexcept {
+  const std::uint64_t u = splitmix64(random_key_ + random_counter_++);
+  return double(u >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+}
+
+double WindowDem::draw_diameter_m() noexcept {
+  // Truncated normal by rejection from Box-Muller draws (deterministic sequence).
+  const SandAndMachine& s = sand_;
+  for (int tries = 0; tries < 64; ++tries) {
+    const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
+    const double g = std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+    const double d = s.mean_diameter_mm + s.sd_diameter_mm * g;
+    if (d >= s.min_diameter_mm && d <= s.max_diameter_mm) return d * 1e-3 * settings_.particle_scale;
+  }
+  return s.mean_diameter_mm * 1e-3 * settings_.particle_scale;
+}
+
+int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t material, std::uint8_t state) noexcept {
+  if (count_ >= settings_.capacity) {
+    overflow_ = true;
+    return -1;
+  }
+  const int i = count_++;
+  x_[i] = x; y_[i] = y; z_[i] = z;
+  vx_[i] = vy_[i] = vz_[i] = wx_[i] = wy_[i] = wz_[i] = 0;
+  fx_[i] = fy_[i] = fz_[i] = tx_[i] = ty_[i] = tz_[i] = 0;
+  radius_[i] = r;
+  material_[i] = material;
+  state_[i] = state;
+  const double rho = material == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
+  const double m = rho * 4.0 / 3.0 * kPi * r * r * r;
+  inv_mass_[i] = state == kMobile ? 1.0 / m : 0.0;
+  inv_inertia_[i] = state == kMobile ? 1.0 / (0.4 * m * r * r) : 0.0;
+  for (int k = 0; k < kSlots; ++k) slot_partner_[std::size_t(i) * kSlots + k] = -1;
+  for (int w = 0; w < kWalls; ++w) wall_used_[std::size_t(i) * kWalls + w] = 0;
+  return i;
+}
+
+// The rough floor's tile: grains of one diameter placed at random without overlap (random
+// sequential adsorption) on the plane z = -h over [0, W) x [0, L), as sim/process/rough_floor
+// does, to the coverage of the full engine's floor.
+void WindowDem::make_floor_tile(double tile_length_m) noexcept {
+  tile_count_ = 0;
+  tile_length_m_ = tile_length_m;
+  const double d = sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale, r = 0.5 * d;
+  const double disc = kPi * r * r, area = width_m_ * tile_length_m;
+  const int target = int(sand_.floor_coverage * area / disc);
+  const int tile_cap = settings_.capacity / 4;
+  int misses = 0;
+  while (tile_count_ < std::min(target, tile_cap) && misses < 20000) {
+    const double x = uniform() * width_m_, y = uniform() * tile_length_m;
+    bool free = true;
+    for (int k = 0; k < tile_count_ && free; ++k) {
+      double dx = x - tile_x_[k];
+      dx -= width_m_ * std::round(dx / width_m_);
+      double dy = y - tile_y_[k];
+      dy -= tile_length_m * std::round(dy / tile_length_m);
+      free = dx * dx + dy * dy >= d * d;
+    }
+    if (!free) {
+      ++misses;
+      continue;
+    }
+    tile_x_[tile_count_] = x;
+    tile_y_[tile_count_] = y;
+    tile_z_[tile_count_] = r;  // resting on the platform at z = -h
+    tile_r_[tile_count_] = r;
+    tile_material_[tile_count_] = kCeramsite;
+    ++tile_count_;
+  }
+}
+
+// Substrate spheres from the tile, repeated along y, placed in order of y up to `y_to` (the
+// window's front) as the window advances. The tile is sorted by y (sort_tile), so the next
+// sphere to place is always tile_next_.
+void WindowDem::place_substrate(double y_to) noexcept {
+  if (tile_count_ == 0) return;
+  while (next_tile_y_ + tile_y_[tile_next_] < y_to && !overflow_) {
+    const int k = tile_next_;
+    add_sphere(tile_x_[k], next_tile_y_ + tile_y_[k], -thickness_m_ + tile_z_[k], tile_r_[k], tile_material_[k],
+               kSubstrate);
+    if (++tile_next_ == tile_count_) {
+      tile_next_ = 0;
+      next_tile_y_ += tile_length_m_;
+    }
+  }
+}
+
+// Insertion sort of the tile by y: a few hundred spheres, once per run, no allocation.
+void WindowDem::sort_tile() noexcept {
+  for (int i = 1; i < tile_count_; ++i) {
+    const double x = tile_x_[i], y = tile_y_[i], z = tile_z_[i], r = tile_r_[i];
+    const std::uint8_t m = tile_material_[i];
+    int j = i - 1;
+    for (; j >= 0 && tile_y_[j] > y; --j) {
+      tile_x_[j + 1] = tile_x_[j]; tile_y_[j + 1] = tile_y_[j]; tile_z_[j + 1] = tile_z_[j];
+      tile_r_[j + 1] = tile_r_[j]; tile_material_[j + 1] = tile_material_[j];
+    }
+    tile_x_[j + 1] = x; tile_y_[j + 1] = y; tile_z_[j + 1] = z; tile_r_[j + 1] = r; tile_material_[j + 1] = m;
+  }
+  tile_next_ = 0;
+}
+
+void WindowDem::build_grid(double y_blade) noexcept {
+  std::fill(cell_head_.begin(), cell_head_.end(), -1);
+  grid_y0_ = y_blade - behind_m_;
+  for (int i = count_ - 1; i >= 0; --i) {  // backwards, so each cell lists ascending indices
+    const int c = cell_index(x_[i], y_[i], z_[i]);
+    cell_of_[i] = c;
+    next_in_cell_[i] = cell_head_[c];
+    cell_head_[c] = i;
+  }
+}
+
+int WindowDem::cell_index(double x, double y, double z) const noexcept {
+  double xw = x - width_m_ * std::floor(x / width_m_);
+  int cx = std::clamp(int(xw / cell_x_m_), 0, cells_x_ - 1);
+  int cy = std::clamp(int(std::floor((y - grid_y0_) / cell_m_)), 0, cells_y_ - 1);
+  int cz = std::clamp(int(std::floor((z - bottom_m_) / cell_m_)), 0, cells_z_ - 1);
+  return (cz * cells_y_ + cy) * cells_x_ + cx;
+}
+
+bool WindowDem::overlaps_any(double x, double y, double z, double r) const noexcept {
+  const int c = cell_index(x, y, z);
+  const int cx = c % cells_x_, cy = (c / cells_x_) % cells_y_, cz = c / (cells_x_ * cells_y_);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = (cells_x_ == 1 ? 0 : -1); dx <= (cells_x_ == 1 ? 0 : 1); ++dx) {
+        const int nz = cz + dz, ny = cy + dy;
+        if (nz < 0 || nz >= cells_z_ || ny < 0 || ny >= cells_y_) continue;
+        const int nx = (cx + dx + cells_x_) % cells_x_;
+        for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
+          double ddx = x - x_[j];
+          ddx -= width_m_ * std::round(ddx / width_m_);
+          const double ddy = y - y_[j], ddz = z - z_[j], rr = r + radius_[j];
+          if (ddx * ddx + ddy * ddy + ddz * ddz < rr * rr) return true;
+        }
+      }
+  return false;
+}
+
+// The hopper keeps sand over its slot: a few trial positions in the top band of the feed column
+// per call; a grain goes in where it overlaps nothing, falling at the pour speed. Grains inserted
+// this call are checked against each other too (they enter the grid at once).
+void WindowDem::feed(double y_front, double vy_recoater) noexcept {
+  const double d_max = sand_.max_diameter_mm * 1e-3 * settings_.particle_scale;
+  const double y0 = y_front + 0.5 * d_max, y1 = y_front + sand_.slot_width_mm * 1e-3 - 0.5 * d_max;
+  const double z_top = (sand_.slot_height_mm + settings_.feed_height_mm) * 1e-3;
+  for (int trial = 0; trial < 8; ++trial) {
+    const double d = draw_diameter_m(), r = 0.5 * d;
+    const double x = uniform() * width_m_, y = y0 + uniform() * (y1 - y0), z = z_top - r - uniform() * 0.5 * d_max;
+    const std::uint8_t mat = uniform() < silica_number_fraction_ ? kSilica : kCeramsite;
+    if (overlaps_any(x, y, z, r)) continue;
+    const int i = add_sphere(x, y, z, r, mat, kMobile);
+    if (i < 0) return;
+    vy_[i] = vy_recoater;
+    vz_[i] = -kPourSpeed_m_s;
+    const int c = cell_index(x, y, z);
+    cell_of_[i] = c;
+    next_in_cell_[i] = cell_head_[c];
+    cell_head_[c] = i;
+  }
+}
+
+void WindowDem::find_pairs() noexcept {
+  pairs_ = 0;
+  for (int i = 0; i < count_; ++i) {
+    built_x_[i] = x_[i];
+    built_y_[i] = y_[i];
+    built_z_[i] = z_[i];
+  }
+  max_move2_ = 0;
+  const int cap = int(pair_i_.size());
+  for (int i = 0; i < count_; ++i) {
+    const int c = cell_of_[i];
+    const int cx = c % cells_x_, cy = (c / cells_x_) % cells_y_, cz = c / (cells_x_ * cells_y_);
+    const bool fixed_i = state_[i] != kMobile;
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int nz = cz + dz;
+      if (nz < 0 || nz >= cells_z_) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int ny = cy + dy;
+        if (ny < 0 || ny >= cells_y_) continue;
+        for (int dx = (cells_x_ == 1 ? 0 : -1); dx <= (cells_x_ == 1 ? 0 : 1); ++dx) {
+          const int nx = (cx + dx + cells_x_) % cells_x_;
+          for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
+            if (j <= i) continue;
+            if (fixed_i && state_[j] != kMobile) continue;
+            double ddx = x_[i] - x_[j];
+            ddx -= width_m_ * std::round(ddx / width_m_);
+            const double ddy = y_[i] - y_[j], ddz = z_[i] - z_[j], rr = radius_[i] + radius_[j] + skin_m_;
+            if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
+            if (pairs_ >= cap) {
+              overflow_ = true;
+              return;
+            }
+            pair_i_[pairs_] = i;
+            pair_j_[pairs_] = j;
+            ++pairs_;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Slot of the tangential spring of pair (i, j), i < j: found, or a free one claimed (zeroed).
+double* WindowDem::pair_spring(int i, int j) noexcept {
+  const std::size_t base = std::size_t(i) * kSlots;
+  int free_slot = -1;
+  for (int k = 0; k < kSlots; ++k) {
+    const int p = slot_partner_[base + k];
+    if (p == j) {
+      slot_used_[base + k] = 1;
+      return &slot_xi_[(base + k) * 3];
+    }
+    if (p < 0 && free_slot < 0) free_slot = k;
+  }
+  if (free_slot < 0) {
+    overflow_ = true;  // more than kSlots contacts on one sphere: reported as a capacity error
+    return nullptr;
+  }
+  slot_partner_[base + free_slot] = j;
+  slot_used_[base + free_slot] = 1;
+  double* xi = &slot_xi_[(base + free_slot) * 3];
+  xi[0] = xi[1] = xi[2] = 0;
+  return xi;
+}
+
+void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
+  const double g = sand_.gravity_m_s2;
+  for (int i = 0; i < count_; ++i) {
+    fx_[i] = fy_[i] = tx_[i] = ty_[i] = tz_[i] = 0;
+    fz_[i] = inv_mass_[i] > 0 ? -g / inv_mass_[i] : 0.0;
+  }
+  std::fill(slot_used_.begin(), slot_used_.begin() + std::size_t(count_) * kSlots, 0);
+
+  // Sphere-sphere contacts.
+  for (int k = 0; k < pairs_; ++k) {
+    const int i = pair_i_[k], j = pair_j_[k];
+    double dx = x_[j] - x_[i];
+    dx -= width_m_ * std::round(dx / width_m_);
+    const V3 d(dx, y_[j] - y_[i], z_[j] - z_[i]);
+    const double dist = d.norm();
+    const double ri = radius_[i], rj = radius_[j];
+    const double overlap = ri + rj - dist;
+    if (overlap <= 0 || dist <= 0) continue;
+    const V3 n = d / dist;  // from i to j
+    const V3 wi(wx_[i], wy_[i], wz_[i]), wj(wx_[j], wy_[j], wz_[j]);
+    const V3 vi(vx_[i], vy_[i], vz_[i]), vj(vx_[j], vy_[j], vz_[j]);
+    // Velocity of i relative to j at the contact point.
+    const V3 v_rel = (vi + wi.cross(ri * n)) - (vj + wj.cross(-rj * n));
+    const double mi = inv_mass_[i] > 0 ? 1.0 / inv_mass_[i] : 0.0;
+    const double mj = inv_mass_[j] > 0 ? 1.0 / inv_mass_[j] : 0.0;
+    const double m_eff = (mi > 0 && mj > 0) ? mi * mj / (mi + mj) : std::max(mi, mj);
+    const double r_eff = ri * rj / (ri + rj);
+    double* xi_p = pair_spring(i, j);
+    if (!xi_p) return;
+    V3 xi(xi_p[0], xi_p[1], xi_p[2]);
+    const auto cf = contact::hertz_mindlin(grain_law_, r_eff, m_eff, n, overlap, v_rel, xi, dt);
+    xi_p[0] = xi.x(); xi_p[1] = xi.y(); xi_p[2] = xi.z();
+    const V3& F = cf.force_on_a;  // on i
+    const V3 Ti = (ri * n).cross(F), Tj = (-rj * n).cross(-F);
+    const double mu_r = 0.5 * (rolling_[material_[i]] + rolling_[material_[j]]);
+    const auto roll = contact::RelativeVelocityTorque::torques(mu_r, cf.normal_force_N, r_eff, wi, wj);
+    fx_[i] += F.x(); fy_[i] += F.y(); fz_[i] += F.z();
+    fx_[j] -= F.x(); fy_[j] -= F.y(); fz_[j] -= F.z();
+    tx_[i] += Ti.x() + roll.on_a.x(); ty_[i] += Ti.y() + roll.on_a.y(); tz_[i] += Ti.z() + roll.on_a.z();
+    tx_[j] += Tj.x() + roll.on_b.x(); ty_[j] += Tj.y() + roll.on_b.y(); tz_[j] += Tj.z() + roll.on_b.z();
+  }
+  // Springs of contacts that ended are freed.
+  for (std::size_t s = 0, e = std::size_t(count_) * kSlots; s < e; ++s)
+    if (!slot_used_[s]) slot_partner_[s] = -1;
+
+  // Machine walls: the blade, the hopper's front wall, the platform. The walls move (the pass
+  // and the vibration) along y only; they do not spin.
+  const double edge = 0;  // the blade's lower edge
+  for (int i = 0; i < count_; ++i) {
+    if (state_[i] != kMobile) continue;
+    const double r = radius_[i];
+    const double m = 1.0 / inv_mass_[i];
+    for (int w = 0; w < kWalls; ++w) {
+      double dy = 0, dz = 0;
+      V3 wall_v(0, 0, 0);
+      const contact::PairLaw<double>* law = &steel_law_;
+      if (w == kBlade) {
+        blade_offset(y_[i], z_[i], rc.y_front - sand_.blade_thickness_mm * 1e-3, rc.y_front, edge, dy, dz);
+        wall_v.y() = rc.vy;
+      } else if (w == kFrontWall) {
+        plate_offset(y_[i], z_[i], rc.y_front + sand_.slot_width_mm * 1e-3, sand_.slot_height_mm * 1e-3, dy, dz);
+        wall_v.y() = rc.vy;
+      } else {
+        dy = 0;
+        dz = z_[i] - platform_z_;
+      }
+      const double dist = std::sqrt(dy * dy + dz * dz);
+      const std::size_t ws = std::size_t(i) * kWalls + w;
+      const double overlap = r - dist;
+      if (overlap <= 0 || dist <= 0) {
+        wall_used_[ws] = 0;
+        continue;
+      }
+      const V3 n(0, -dy / dist, -dz / dist);  // from the sphere towards the wall
+      const V3 wi(wx_[i], wy_[i], wz_[i]), vi(vx_[i], vy_[i], vz_[i]);
+      const V3 v_rel = vi + wi.cross(r * n) - wall_v;
+      double* xi_p = &wall_xi_[ws * 3];
+      if (!wall_used_[ws]) xi_p[0] = xi_p[1] = xi_p[2] = 0;
+      wall_used_[ws] = 1;
+      V3 xi(xi_p[0], xi_p[1], xi_p[2]);
+      const auto cf = contact::hertz_mindlin(*law, r, m, n, overlap, v_rel, xi, dt);
+      xi_p[0] = xi.x(); xi_p[1] = xi.y(); xi_p[2] = xi.z();
+      const V3& F = cf.force_on_a;
+      const V3 T = (r * n).cross(F);
+      const auto roll =
+          contact::RelativeVelocityTorque::torques(rolling_[material_[i]], cf.normal_force_N, r, wi, V3(0, 0, 0));
+      fx_[i] += F.x(); fy_[i] += F.y(); fz_[i] += F.z();
+      tx_[i] += T.x() + roll.on_a.x(); ty_[i] += T.y() + roll.on_a.y(); tz_[i] += T.z() + roll.on_a.z();
+    }
+  }
+}
+
+// Symplectic Euler (velocity first, then position): stable for the spring-dashpot contacts at
+// a fraction of the Rayleigh time, one force evaluation per step.
+void WindowDem::integrate(double dt) noexcept {
+  for (int i = 0; i < count_; ++i) {
+    const double im = inv_mass_[i];
+    if (im == 0) continue;
+    vx_[i] += fx_[i] * im * dt; vy_[i] += fy_[i] * im * dt; vz_[i] += fz_[i] * im * dt;
+    const double ii = inv_inertia_[i];
+    wx_[i] += tx_[i] * ii * dt; wy_[i] += ty_[i] * ii * dt; wz_[i] += tz_[i] * ii * dt;
+    x_[i] += vx_[i] * dt; y_[i] += vy_[i] * dt; z_[i] += vz_[i] * dt;
+    x_[i] -= width_m_ * std::floor(x_[i] / width_m_);
+    double mx = x_[i] - built_x_[i];
+    mx -= width_m_ * std::round(mx / width_m_);
+    const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
+    max_move2_ = std::max(max_move2_, mx * mx + my * my + mz * mz);
+    if (!(std::isfinite(vx_[i]) && std::isfinite(vy_[i]) && std::isfinite(vz_[i]))) diverged_ = true;
+  }
+}
+
+// Grains far enough behind the blade stop moving (frozen); further back they are measured
+// (their volume in the layer's slab goes to the bin of their centre) and dropped. The survivors
+// keep their order, and the contact springs are renumbered with them.
+void WindowDem::retire(double y_back, bool measuring) noexcept {
+  const double freeze_y = y_back - settings_.active_behind_mm * 1e-3;
+  const double drop_y = freeze_y - settings_.frozen_behind_mm * 1e-3;
+  const double bin_m = settings_.bin_mm * 1e-3;
+  int kept = 0;
+  for (int i = 0; i < count_; ++i) {
+    const bool ahead_lost = y_[i] > grid_y0_ + (cells_y_ - 1) * cell_m_;
+    if (y_[i] < drop_y || ahead_lost) {
+      if (ahead_lost) ++lost_ahead_;
+      if (measuring && !ahead_lost && y_[i] >= measure_y0_) {
+        const int b = int((y_[i] - measure_y0_) / bin_m);
+        if (b < bins_in_segment_) {
+          bin_volume_m3_[std::size_t(bin_base_ + b)] +=
+              sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0);
+          // The next layer's substrate: what reaches into this layer's slab.
+          if (record_deposit_ && z_[i] + radius_[i] > -thickness_m_ && deposit_count_ < settings_.capacity / 4) {
+            const int k = deposit_count_++;
+            deposit_x_[k] = x_[i];
+            deposit_y_[k] = y_[i] - measure_y0_;
+            deposit_z_[k] = z_[i];  // relative to the slab's top (the blade's edge, z = 0)
+            deposit_r_[k] = radius_[i];
+            deposit_material_[k] = material_[i];
+          }
+        }
+      }
+      remap_[i] = -1;
+      continue;
+    }
+    if (state_[i] == kMobile && y_[i] < freeze_y) {
+      state_[i] = kFrozen;
+      inv_mass_[i] = inv_inertia_[i] = 0;
+      vx_[i] = vy_[i] = vz_[i] = wx_[i] = wy_[i] = wz_[i] = 0;
+    }
+    remap_[i] = kept++;
+  }
+  if (kept == count_) return;
+  list_valid_ = false;  // indices changed
+  for (int i = 0; i < count_; ++i) {
+    const int t = remap_[i];
+    if (t < 0) continue;
+    if (t != i) {
+      x_[t] = x_[i]; y_[t] = y_[i]; z_[t] = z_[i];
+      vx_[t] = vx_[i]; vy_[t] = vy_[i]; vz_[t] = vz_[i];
+      wx_[t] = wx_[i]; wy_[t] = wy_[i]; wz_[t] = wz_[i];
+      radius_[t] = radius_[i]; inv_mass_[t] = inv_mass_[i]; inv_inertia_[t] = inv_inertia_[i];
+      material_[t] = material_[i]; state_[t] = state_[i];
+      std::memcpy(&wall_used_[std::size_t(t) * kWalls], &wall_used_[std::size_t(i) * kWalls], kWalls);
+      std::memcpy(&wall_xi_[std::size_t(t) * kWalls * 3], &wall_xi_[std::size_t(i) * kWalls * 3],
+                  sizeof(double) * kWalls * 3);
+    }
+    // Springs: renumber partners (order is kept, so partner > owner still holds), drop the gone.
+    for (int k = 0; k < kSlots; ++k) {
+      const int p = slot_partner_[std::size_t(i) * kSlots + k];
+      const int np = p >= 0 ? remap_[p] : -1;
+      slot_partner_[std::size_t(t) * kSlots + k] = np;
+      if (t != i)
+        std::memcpy(&slot_xi_[(std::size_t(t) * kSlots + k) * 3], &slot_xi_[(std::size_t(i) * kSlots + k) * 3],
+                    sizeof(double) * 3);
+    }
+  }
+  count_ = kept;
+}
+
+double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcept {
+  // Mobile grains: the feed column, the pile and the active stretch behind the blade, at a
+  // loose solid fraction of 0.5; steps: the prefeed and each segment's warmup + measure travel.
+  const double d = sand_.mean_diameter_mm * settings_.particle_scale;
+  const double grain_mm3 = kPi / 6 * d * d * d;
+  const double h = c.thickness_mm;
+  const double volume_mm3 = settings_.width_mm *
+                            (sand_.slot_width_mm * (sand_.slot_height_mm + settings_.feed_height_mm) +
+                             1.5 * (sand_.slot_height_mm + h) + settings_.active_behind_mm * h);
+  const double grains = 0.5 * volume_mm3 / grain_mm3;
+  double seconds = settings_.prefeed_s;
+  for (int s = 0; s < c.segment_count; ++s) {
+    const double v = std::max(c.segments[s].speed_mm_s, 1.0);
+    seconds += (settings_.warmup_mm + settings_.measure_mm) / v;
+  }
+  return grains * seconds / dt_;
+}
+
+WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_friction,
+                            std::chrono::steady_clock::time_point deadline) noexcept {
+  WindowResult r;
+  r.time_step_s = dt_;
+  std::array<char, 96> msg{};
+  if (!check_commands(c, msg) || !(silica_rolling_friction >= 0 && silica_rolling_friction < 10)) {
+    r.error = PredictError::invalid_commands;
+    return r;
+  }
+  // Counter-based randomness keyed by the seed and the layer: the same inputs, the same bits.
+  random_key_ = splitmix64(settings_.seed * 0x100000001b3ULL + c.layer);
+  random_counter_ = 0;
+  overflow_ = diverged_ = false;
+  lost_ahead_ = 0;
+  rolling_[kCeramsite] = sand_.ceramsite_rolling_friction;
+  rolling_[kSilica] = silica_rolling_friction;
+  thickness_m_ = c.thickness_mm * 1e-3;
+  // Mass fraction to number fraction, both sands having the same size distribution.
+  {
+    const double xs = c.silica_mass_fraction;
+    const double ns = xs / sand_.silica_density_kg_m3, nc = (1 - xs) / sand_.ceramsite_density_kg_m3;
+    silica_number_fraction_ = ns + nc > 0 ? ns / (ns + nc) : 0;
+  }
+
+  // The substrate: this core's previous deposit dropped by h, or the rough floor.
+  count_ = 0;
+  const bool on_previous = c.substrate == Substrate::previous_layer && have_previous_deposit_;
+  if (on_previous) {
+    tile_count_ = deposit_count_;
+    for (int k = 0; k < deposit_count_; ++k) {
+      tile_x_[k] = deposit_x_[k]; tile_y_[k] = deposit_y_[k]; tile_z_[k] = deposit_z_[k];
+      tile_r_[k] = deposit_r_[k]; tile_material_[k] = deposit_material_[k];
+    }
+    tile_length_m_ = deposit_length_m_;
+    // The previous slab, dropped by h, now spans -h - h_prev .. -h; what lay below it is
+    // stood in for by the platform at its bottom.
+    platform_z_ = -thickness_m_ - previous_thickness_m_;
+  } else {
+    make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
+    platform_z_ = -thickness_m_;
+  }
+  deposit_count_ = 0;
+  const double t_blade = sand_.blade_thickness_mm * 1e-3;
+  Recoater rc{0, 0};
+  sort_tile();
+  grid_y0_ = -behind_m_;
+  next_tile_y_ = grid_y0_ - tile_length_m_;  // start a tile behind the grid
+  place_substrate(ahead_m_);
+  time_s_ = 0;
+  list_valid_ = false;
+  built_at_ = 0;
+  std::uint64_t steps = 0;
+  int peak = 0;
+  bool stopped = false;
+  auto out_of_time = [&]() { return (steps & 127) == 0 && std::chrono::steady_clock::now() >= deadline; };
+
+  auto one_step = [&](double speed, double freq, double amp, bool measuring) {
+    const double w = 2 * kPi * freq;
+    // The recoater: cruise position plus the vibration (along y, A sin(w t)).
+    rc.vy = speed + amp * w * std::cos(w * time_s_);
+    rc.y_front = cruise_y_ + amp * std::sin(w * time_s_);
+    // The list is rebuilt when a grain has moved half the skin, or every kRebuildSteps steps so
+    // that the feed, the freezing and the measuring keep pace with the blade (it moves about
+    // 0.4 um per step at 160 mm/s; 32 steps are 13 um, a tenth of a grain).
+    if (!list_valid_ || max_move2_ > 0.25 * skin_m_ * skin_m_ || steps - built_at_ >= kRebuildSteps) {
+      retire(cruise_y_ - t_blade, measuring);
+      place_substrate(rc.y_front + ahead_m_);
+      build_grid(rc.y_front);
+      feed(rc.y_front, rc.vy);
+      find_pairs();
+      list_valid_ = true;
+      built_at_ = steps;
+    }
+    compute_forces(rc, dt_);
+    integrate(dt_);
+    time_s_ += dt_;
+    cruise_y_ += speed * dt_;
+    ++steps;
+    r.particle_steps += std::uint64_t(count_);
+    peak = std::max(peak, count_);
+  };
+
+  // Prefeed: the recoater vibrates at its start, building the pile (the full engine's prefeed).
+  cruise_y_ = 0;
+  const CommandSegment& first = c.segments[0];
+  bins_in_segment_ = 0;
+  while (time_s_ < settings_.prefeed_s && !overflow_ && !diverged_) {
+    if (out_of_time()) { stopped = true; break; }
+    one_step(0.0, first.frequency_Hz, first.amplitude_mm * 1e-3, false);
+  }
+
+  const double bin_m = settings_.bin_mm * 1e-3;
+  const int bins_per_segment = int(std::ceil(settings_.measure_mm / settings_.bin_mm));
+  std::fill(bin_volume_m3_.begin(), bin_volume_m3_.end(), 0.0);
+  double total_w = 0, total_p = 0, total_var = 0;
+  int total_bins = 0;
+  for (int s = 0; s < c.segment_count && !stopped && !overflow_ && !diverged_; ++s) {
+    const CommandSegment& seg = c.segments[s];
+    const double v = seg.speed_mm_s * 1e-3, f = seg.frequency_Hz, a = seg.amplitude_mm * 1e-3;
+    const double start_y = cruise_y_;
+    // Warm-up: the pile adapts to the new commands; nothing is measured.
+    while (cruise_y_ - start_y < settings_.warmup_mm * 1e-3 && !overflow_ && !diverged_) {
+      if (out_of_time()) { stopped = true; break; }
+      one_step(v, f, a, false);
+    }
+    if (stopped || overflow_ || diverged_) break;
+    // Measure: bins begin where grains are dropped at the moment the measuring starts.
+    measure_y0_ = cruise_y_ - t_blade - (settings_.active_behind_mm + settings_.frozen_behind_mm) * 1e-3;
+    bin_base_ = s * bins_per_segment;
+    bins_in_segment_ = bins_per_segment;
+    record_deposit_ = (s == c.segment_count - 1);
+    const double measure_start = cruise_y_;
+    while (cruise_y_ - measure_start < bins_per_segment * bin_m && !overflow_ && !diverged_) {
+      if (out_of_time()) { stopped = true; break; }
+      one_step(v, f, a, true);
+    }
+    retire(cruise_y_ - t_blade, true);
+    // Bins fully passed by the drop line are complete.
+    const double drop_y = cruise_y_ - t_blade - (settings_.active_behind_mm + settings_.frozen_behind_mm) * 1e-3;
+    const int complete = std::clamp(int((drop_y - measure_y0_) / bin_m + 1e-9), 0, bins_per_segment);
+    bins_in_segment_ = 0;
+    if (complete == 0) break;
+    const double bin_volume = bin_m * width_m_ * thickness_m_;
+    double sum = 0, sum2 = 0;
+    for (int b = 0; b < complete; ++b) {
+      const double p = 1 - bin_volume_m3_[std::size_t(bin_base_ + b)] / bin_volume;
+      sum += p;
+      sum2 += p * p;
+    }
+    const double mean = sum / complete;
+    const double var = complete > 1 ? std::max(0.0, (sum2 - complete * mean * mean) / (complete - 1)) : 0.0;
+    r.segment_porosity[s] = mean;
+    r.segment_bins[s] = complete;
+    total_bins += complete;
+    // Weighted by the segment's length along the pass; the mean's variance from the bins.
+    const double w = seg.length_mm;
+    total_w += w;
+    total_p += w * mean;
+    total_var += w * w * (complete > 1 ? var / complete : 0.0);
+    if (record_deposit_ && complete == bins_per_segment && deposit_count_ > 0) {
+      deposit_length_m_ = complete * bin_m;
+      previous_thickness_m_ = thickness_m_;
+      have_previous_deposit_ = true;
+    } else {
+      have_previous_deposit_ = false;
+    }
+  }
+  r.steps = steps;
+  r.peak_spheres = peak;
+  r.bins = total_bins;
+  r.stopped_at_deadline = stopped;
+  r.lost_ahead = lost_ahead_;
+  if (overflow_) r.error = PredictError::capacity_exceeded;
+  else if (diverged_) r.error = PredictError::engine_failed;
+  if (total_w > 0) {
+    r.porosity = total_p / total_w;
+    r.porosity_se = std::sqrt(total_var) / total_w;
+  }
+  return r;
+}
+
+}  // namespace recoat::firmware
