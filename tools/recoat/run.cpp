@@ -12,6 +12,7 @@
 #include "tools/recoat/sweep_results.hpp"  // layer_json: the same layer object as a sweep's run files
 #include "sim/scene/build_scene.hpp"
 #include "sim/scene/scene.hpp"
+#include "sim/scene/short_default.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -37,19 +38,11 @@ struct RunOptions {
   std::string write_default_scene;
 };
 
-// `recoat run` with no scene runs this shorter version of the default scene (one layer on a
-// shorter, narrower job box) so that the first command a user types answers in about a minute and
-// a half on one core; --full runs
-// the default scene as written (docs/cli.md).
-const std::vector<std::string> kShortDefault = {
-    "process.layers=1",
-    "process.strip_width_mm=1.0",
-    "process.job_box.length_mm=4.0",
-    "process.measure.region_y_mm=[1.5, 3.5]",
-    "process.measure.bond_sample_length_mm=1.0",
-    "process.sand.charge_mg=3.5",
-    "process.timing.settle_before_first_pass_s=0.008",
-    "process.timing.prefeed_s=0.005"};
+// `recoat run` with no scene runs the shorter version of the default scene
+// (sim/scene/short_default.hpp: one layer on a shorter, narrower job box) so that the first
+// command a user types answers in about a minute and a half on one core; --full runs the default
+// scene as written (docs/cli.md).
+const std::vector<std::string>& kShortDefault = sim::short_default_overrides();
 
 void run_process_command(const RunOptions& opt, const sim::Scene& scene) {
   std::ostream& info = opt.json ? std::cerr : std::cout;
