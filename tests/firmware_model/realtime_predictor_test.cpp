@@ -1,0 +1,76 @@
+// The fidelity ladder (firmware_model/realtime_predictor.hpp): the deadline is honoured, and a
+// lower fidelity is flagged when it is too short; never a silent overrun.
+#include "firmware_model/realtime_predictor.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace recoat::firmware;
+
+namespace {
+WindowSettings quick_settings() {
+  WindowSettings s;
+  s.warmup_mm = 0.5;
+  s.measure_mm = 1.0;
+  s.prefeed_s = 0.002;
+  return s;
+}
+Calibration simple_calibration() {
+  Calibration cal;
+  cal.valid = true;
+  cal.fitted_coefficients = {0.70, 0.02, 0.0, 0.01, 0.0, -0.01};
+  cal.fitted_residual_sd = 0.01;
+  cal.window_offset = 0.0;
+  cal.window_scale = 1.0;
+  cal.window_residual_sd = 0.005;
+  return cal;
+}
+}  // namespace
+
+TEST_CASE("With time enough the predictor answers from the window DEM", "[realtime]") {
+  RealtimePredictor p(quick_settings(), simple_calibration());
+  LayerCommands c;
+  const Prediction r = p.predict(c, 30.0);
+  REQUIRE(r.error == PredictError::none);
+  REQUIRE(r.fidelity == Fidelity::window_dem);
+  REQUIRE(r.deadline_met);
+  REQUIRE(r.porosity > 0);
+  REQUIRE(r.porosity < 1);
+  REQUIRE(r.porosity_sd >= 0.005);  // at least the calibration's residual
+  REQUIRE(r.profile_cells == kProfileCells);
+}
+
+TEST_CASE("A deadline too short for the window gives the fitted tier, flagged", "[realtime]") {
+  RealtimePredictor p(quick_settings(), simple_calibration());
+  LayerCommands c;
+  const Prediction r = p.predict(c, 1e-4);
+  REQUIRE(r.fidelity == Fidelity::fitted);
+  REQUIRE(r.deadline_met);
+  REQUIRE(std::string(r.message.data()).find("deadline") != std::string::npos);
+  // The fitted tier is the calibration's formula: 0.70 + 0.02 v/160 + 0.01 Gamma - 0.01 x_s.
+  const double gamma = 0.05e-3 * std::pow(2 * M_PI * 100.0, 2) / 9.81;
+  REQUIRE(r.porosity == Approx(0.70 + 0.02 + 0.01 * gamma - 0.01 * 0.3).epsilon(1e-12));
+}
+
+TEST_CASE("Without a calibration and without time there is no answer, and it says why", "[realtime]") {
+  RealtimePredictor p(quick_settings(), Calibration{});
+  LayerCommands c;
+  const Prediction r = p.predict(c, 1e-4);
+  REQUIRE(r.fidelity == Fidelity::none);
+  REQUIRE(r.error == PredictError::not_calibrated);
+  REQUIRE(r.deadline_met);
+  REQUIRE(std::string(r.message.data()).find("no calibration") != std::string::npos);
+}
+
+TEST_CASE("Segments of different commands give a profile along the pass", "[realtime]") {
+  RealtimePredictor p(quick_settings(), simple_calibration());
+  LayerCommands c;
+  c.segment_count = 2;
+  c.segments[0] = {90.0, 120.0, 100.0, 0.05};
+  c.segments[1] = {90.0, 200.0, 100.0, 0.05};
+  const Prediction r = p.predict(c, 1e-4);  // fitted: deterministic numbers
+  REQUIRE(r.fidelity == Fidelity::fitted);
+  REQUIRE(r.profile[0] != r.profile[kProfileCells - 1]);
+  REQUIRE(r.profile[0] == r.profile[kProfileCells / 2 - 1]);
+}

@@ -1,0 +1,136 @@
+// The reduced-order window DEM (firmware_model/window_dem.hpp): the firmware rules and the hard
+// cases.
+//  - Determinism: the same commands and seed give identical bits (no threads, counter-based
+//    random numbers), on a fresh core and on one that ran other layers before.
+//  - A capacity too small for the window is an error value, not a crash or an exception.
+//  - Bad commands (NaN speed) are refused with a value.
+//  - Hard cases (the engine issue's: the fastest pass, strong vibration, the thinnest and the
+//    thickest layer) stay finite, with porosity in (0, 1): a failing run would diverge
+//    (engine_failed) or leave the slab empty or overfull.
+//  - The deadline: a run given no time stops at once and says so.
+#include "firmware_model/window_dem.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstring>
+
+using namespace recoat::firmware;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A short window so that each run takes a fraction of a second.
+WindowSettings quick_settings() {
+  WindowSettings s;
+  s.warmup_mm = 0.5;
+  s.measure_mm = 1.0;
+  s.prefeed_s = 0.002;
+  return s;
+}
+
+LayerCommands commands(double speed_mm_s, double freq_Hz = 100, double amp_mm = 0.05, double thickness_mm = 0.28) {
+  LayerCommands c;
+  c.thickness_mm = thickness_mm;
+  c.segments[0] = {180.0, speed_mm_s, freq_Hz, amp_mm};
+  return c;
+}
+
+WindowResult run(WindowDem& w, const LayerCommands& c) { return w.run(c, 0.15, Clock::time_point::max()); }
+
+}  // namespace
+
+TEST_CASE("The window DEM gives identical bits for the same inputs", "[window_dem]") {
+  WindowDem a(SandAndMachine{}, quick_settings());
+  WindowDem b(SandAndMachine{}, quick_settings());
+  const LayerCommands c = commands(160);
+  const WindowResult ra = run(a, c);
+  // b runs another layer first: state left over must not leak into a fresh job's layer.
+  run(b, commands(200));
+  b.reset_job();
+  const WindowResult rb = run(b, c);
+  REQUIRE(ra.error == PredictError::none);
+  REQUIRE(ra.bins > 0);
+  REQUIRE(std::memcmp(&ra.porosity, &rb.porosity, sizeof(double)) == 0);
+  REQUIRE(std::memcmp(&ra.porosity_se, &rb.porosity_se, sizeof(double)) == 0);
+  REQUIRE(ra.steps == rb.steps);
+  REQUIRE(ra.particle_steps == rb.particle_steps);
+}
+
+TEST_CASE("The window DEM reports a capacity overflow as an error value", "[window_dem]") {
+  WindowSettings s = quick_settings();
+  s.capacity = 120;  // the floor and the feed alone need more
+  WindowDem w(SandAndMachine{}, s);
+  const WindowResult r = run(w, commands(160));
+  REQUIRE(r.error == PredictError::capacity_exceeded);
+  REQUIRE(r.peak_spheres <= 120);
+}
+
+TEST_CASE("The window DEM refuses a NaN speed without running", "[window_dem]") {
+  WindowDem w(SandAndMachine{}, quick_settings());
+  LayerCommands c = commands(160);
+  c.segments[0].speed_mm_s = std::nan("");
+  const WindowResult r = run(w, c);
+  REQUIRE(r.error == PredictError::invalid_commands);
+  REQUIRE(r.steps == 0);
+  std::array<char, 96> msg{};
+  REQUIRE_FALSE(check_commands(c, msg));
+  REQUIRE(std::string(msg.data()) == "segment 0: speed_mm_s = nan is not finite");
+}
+
+TEST_CASE("Window settings that cannot work are refused at construction", "[window_dem]") {
+  WindowSettings s = quick_settings();
+  s.width_mm = 0.3;  // under 2.2 largest diameters: a grain would touch two images of another
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("width_mm"));
+  s = quick_settings();
+  s.step_fraction = 0.8;
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("step_fraction"));
+}
+
+TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
+  WindowDem w(SandAndMachine{}, quick_settings());
+  struct Case {
+    const char* name;
+    LayerCommands c;
+  };
+  const Case cases[] = {
+      {"fastest pass, 1000 mm/s", commands(1000)},
+      {"strong vibration, 0.5 mm at 200 Hz (80 g)", commands(160, 200, 0.5)},
+      {"thinnest layer, 0.05 mm (a third of a grain)", commands(160, 100, 0.05, 0.05)},
+      {"thick layer, 1 mm", commands(120, 100, 0.05, 1.0)},
+      {"slowest pass, 10 mm/s, no vibration", commands(10, 0, 0)},
+  };
+  for (const Case& k : cases) {
+    INFO(k.name);
+    w.reset_job();
+    const WindowResult r = run(w, k.c);
+    REQUIRE(r.error == PredictError::none);
+    REQUIRE(r.bins > 0);
+    REQUIRE(r.porosity > 0.0);
+    REQUIRE(r.porosity < 1.0);
+  }
+}
+
+TEST_CASE("The window DEM stops at its deadline and says so", "[window_dem]") {
+  WindowDem w(SandAndMachine{}, quick_settings());
+  const WindowResult r = w.run(commands(160), 0.15, Clock::now());
+  REQUIRE(r.stopped_at_deadline);
+  REQUIRE(r.bins == 0);
+  REQUIRE(r.error == PredictError::none);
+}
+
+TEST_CASE("A layer on the previous layer uses that layer as its substrate", "[window_dem]") {
+  WindowDem w(SandAndMachine{}, quick_settings());
+  LayerCommands c = commands(160);
+  const WindowResult first = run(w, c);
+  c.layer = 1;
+  c.substrate = Substrate::previous_layer;
+  const WindowResult second = run(w, c);
+  w.reset_job();
+  const WindowResult again = run(w, c);  // no previous deposit now: the rough floor
+  REQUIRE(first.error == PredictError::none);
+  REQUIRE(second.error == PredictError::none);
+  REQUIRE(second.bins > 0);
+  // A different substrate gives a different layer (the same commands otherwise).
+  REQUIRE(second.porosity != again.porosity);
+}
