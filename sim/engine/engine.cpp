@@ -287,19 +287,27 @@ void Engine::step() {
   const bool measure = !force_rebuild_ && build_positions_.size() == p.element_count();
   const Vec3* built = build_positions_.data();
   double max2 = 0;  // largest squared element displacement since the last list build
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max2)
-  for (std::size_t b = 0; b < n; ++b) {
-    p.velocity[b] += (half * p.inv_mass[b]) * p.force[b];
-    p.angular_momentum[b] += half * p.torque[b];
-    p.position[b] += dt * p.velocity[b];
-    rotate(Index(b), dt);
-    p.update_elements(Index(b));
-    p.force[b].setZero();
-    p.torque[b].setZero();
-    if (measure)
-      for (Index e = p.first_element[b]; e < p.first_element[b + 1]; ++e)
-        max2 = std::max(max2, (p.element_position[e] - built[e]).squaredNorm());
+  kick_split_.set_threads(threads);
+#pragma omp parallel num_threads(threads) reduction(max : max2)
+  {
+    const int t = omp_get_thread_num();
+    const double t0 = omp_get_wtime();
+    const std::size_t b0 = kick_split_.begin_of(t, n), b1 = kick_split_.begin_of(t + 1, n);
+    for (std::size_t b = b0; b < b1; ++b) {
+      p.velocity[b] += (half * p.inv_mass[b]) * p.force[b];
+      p.angular_momentum[b] += half * p.torque[b];
+      p.position[b] += dt * p.velocity[b];
+      rotate(Index(b), dt);
+      p.update_elements(Index(b));
+      p.force[b].setZero();
+      p.torque[b].setZero();
+      if (measure)
+        for (Index e = p.first_element[b]; e < p.first_element[b + 1]; ++e)
+          max2 = std::max(max2, (p.element_position[e] - built[e]).squaredNorm());
+    }
+    kick_split_.record(t, n ? double(b0) / double(n) : 0.0, omp_get_wtime() - t0);
   }
+  kick_split_.rebalance();
   world_.time_s += dt;
   world_.walls.move_to(world_.time_s);
   if (!measure || rebuild_due(max2)) rebuild_lists();
@@ -308,18 +316,26 @@ void Engine::step() {
 
   const std::size_t m = p.body_count();
   int diverged = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(| : diverged)
-  for (std::size_t b = 0; b < m; ++b) {
-    p.velocity[b] += (half * p.inv_mass[b]) * p.force[b];
-    p.angular_momentum[b] += half * p.torque[b];
-    const Vec3& inv_I = p.inv_principal_inertia[b];
-    p.angular_velocity[b] = (inv_I.x() == inv_I.y() && inv_I.y() == inv_I.z())
-                                ? Vec3(inv_I.x() * p.angular_momentum[b])
-                                : p.angular_velocity_from_momentum(Index(b));
-    if (!(std::isfinite(p.velocity[b].x()) && std::isfinite(p.velocity[b].y()) &&
-          std::isfinite(p.velocity[b].z())))
-      diverged |= 1;
+  finish_split_.set_threads(threads);
+#pragma omp parallel num_threads(threads) reduction(| : diverged)
+  {
+    const int t = omp_get_thread_num();
+    const double t0 = omp_get_wtime();
+    const std::size_t b0 = finish_split_.begin_of(t, m), b1 = finish_split_.begin_of(t + 1, m);
+    for (std::size_t b = b0; b < b1; ++b) {
+      p.velocity[b] += (half * p.inv_mass[b]) * p.force[b];
+      p.angular_momentum[b] += half * p.torque[b];
+      const Vec3& inv_I = p.inv_principal_inertia[b];
+      p.angular_velocity[b] = (inv_I.x() == inv_I.y() && inv_I.y() == inv_I.z())
+                                  ? Vec3(inv_I.x() * p.angular_momentum[b])
+                                  : p.angular_velocity_from_momentum(Index(b));
+      if (!(std::isfinite(p.velocity[b].x()) && std::isfinite(p.velocity[b].y()) &&
+            std::isfinite(p.velocity[b].z())))
+        diverged |= 1;
+    }
+    finish_split_.record(t, m ? double(b0) / double(m) : 0.0, omp_get_wtime() - t0);
   }
+  finish_split_.rebalance();
   if (diverged) {
     for (Index b = 0; b < m; ++b) {
       if (p.velocity[b].allFinite()) continue;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "sim/effects/effect.hpp"
+#include "sim/engine/thread_split.hpp"
 #include "sim/engine/world.hpp"
 
 #include <memory>
@@ -100,6 +101,8 @@ class Engine {
   EngineSettings settings_;
   std::vector<std::unique_ptr<Effect>> effects_;
   PairListBuilder builder_;
+  // Where each thread's share of the two integration loops begins, balanced by measured time.
+  TimedSplit kick_split_, finish_split_;
   PairList spare_pairs_;
   std::vector<Vec3> build_positions_;
   double skin_m_ = 0;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <vector>
 
 namespace recoat::sim {
@@ -30,6 +31,10 @@ class TimedSplit {
   int threads() const { return int(f_.size()) - 1; }
   // Where thread t's share should begin, as a fraction of the range.
   double boundary(int t) const { return f_[t]; }
+  // The same as an index into a range of n items (t = threads() gives n).
+  std::size_t begin_of(int t, std::size_t n) const {
+    return t >= threads() ? n : std::min(n, std::size_t(f_[t] * double(n)));
+  }
   // Thread t's share as it was actually used (boundaries are rounded to whole bodies), and the
   // seconds it took; call from each thread, then rebalance() once all have.
   void record(int t, double begin_fraction, double seconds) {
