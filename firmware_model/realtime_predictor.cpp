@@ -60,7 +60,9 @@ RealtimePredictor::RealtimePredictor(const WindowSettings& settings, const Calib
   probe.segments[0] = {1.0, 200.0, 100.0, 0.05};
   const auto t0 = Clock::now();
   const WindowResult r = window_.run(probe, calibration_.silica_rolling_friction, t0 + std::chrono::seconds(30));
-  if (r.particle_steps > 0) seconds_per_particle_step_ = seconds_since(t0) / double(r.particle_steps);
+  // The cost model's unit is the window's own estimate of the work, so the ratio learnt here
+  // also absorbs that estimate's bias.
+  if (r.particle_steps > 0) seconds_per_particle_step_ = seconds_since(t0) / window_.estimated_particle_steps(probe);
   window_.reset_job();
 }
 
@@ -127,9 +129,9 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s * 0.95));
   const WindowResult r = window_.run(c, calibration_.silica_rolling_friction, deadline);
   const double used = seconds_since(t0);
-  if (r.particle_steps > 1000) {
+  if (r.particle_steps > 1000 && !r.stopped_at_deadline) {
     // Learn the rate, damped (the half step keeps one noisy call from swinging the ladder).
-    const double rate = used / double(r.particle_steps);
+    const double rate = used / window_.estimated_particle_steps(c);
     seconds_per_particle_step_ = 0.5 * (seconds_per_particle_step_ + rate);
   }
   if (r.error == PredictError::capacity_exceeded) {

@@ -38,7 +38,8 @@ class RealtimePredictor final : public Predictor {
   Prediction predict_fitted(const LayerCommands& commands) const;
 
   const Calibration& calibration() const { return calibration_; }
-  // Seconds per mobile particle-step, as measured so far (the ladder's cost model).
+  // Seconds per unit of WindowDem::estimated_particle_steps, as measured so far (the ladder's
+  // cost model: estimated work x this).
   double seconds_per_particle_step() const { return seconds_per_particle_step_; }
 
  private:

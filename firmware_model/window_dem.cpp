@@ -55,6 +55,14 @@ inline void blade_offset(double y, double z, double y0, double y1, double z_edge
   dz = z - cz;
 }
 
+// The nearest periodic image of a difference of two x in [0, W): |dx| < W, so one branch does
+// (std::round is a libm call: 9 % of a run's instructions before this).
+inline double nearest_image(double dx, double W) {
+  if (dx > 0.5 * W) return dx - W;
+  if (dx < -0.5 * W) return dx + W;
+  return dx;
+}
+
 enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
@@ -113,7 +121,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   material_.assign(n, 0);
   state_.assign(n, 0);
   slot_partner_.assign(n * kSlots, -1);
-  slot_used_.assign(n * kSlots, 0);
+  slot_stamp_.assign(n * kSlots, 0);
   slot_xi_.assign(n * kSlots * 3, 0.0);
   wall_used_.assign(n * kWalls, 0);
   wall_xi_.assign(n * kWalls * 3, 0.0);
@@ -301,8 +309,7 @@ bool WindowDem::overlaps_any(double x, double y, double z, double r) const noexc
         if (nz < 0 || nz >= cells_z_ || ny < 0 || ny >= cells_y_) continue;
         const int nx = (cx + dx + cells_x_) % cells_x_;
         for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
-          double ddx = x - x_[j];
-          ddx -= width_m_ * std::round(ddx / width_m_);
+          const double ddx = nearest_image(x - x_[j], width_m_);
           const double ddy = y - y_[j], ddz = z - z_[j], rr = r + radius_[j];
           if (ddx * ddx + ddy * ddy + ddz * ddz < rr * rr) return true;
         }
@@ -357,8 +364,7 @@ void WindowDem::find_pairs() noexcept {
           for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
             if (j <= i) continue;
             if (fixed_i && state_[j] != kMobile) continue;
-            double ddx = x_[i] - x_[j];
-            ddx -= width_m_ * std::round(ddx / width_m_);
+            const double ddx = nearest_image(x_[i] - x_[j], width_m_);
             const double ddy = y_[i] - y_[j], ddz = z_[i] - z_[j], rr = radius_[i] + radius_[j] + skin_m_;
             if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
             if (pairs_ >= cap) {
@@ -375,24 +381,27 @@ void WindowDem::find_pairs() noexcept {
   }
 }
 
-// Slot of the tangential spring of pair (i, j), i < j: found, or a free one claimed (zeroed).
+// Slot of the tangential spring of pair (i, j), i < j: the one that was in contact last step,
+// or a free one claimed (zeroed). A slot not touched last step is free: its contact ended (so
+// no per-step clearing pass is needed).
 double* WindowDem::pair_spring(int i, int j) noexcept {
   const std::size_t base = std::size_t(i) * kSlots;
   int free_slot = -1;
   for (int k = 0; k < kSlots; ++k) {
     const int p = slot_partner_[base + k];
-    if (p == j) {
-      slot_used_[base + k] = 1;
+    const bool live = p >= 0 && slot_stamp_[base + k] + 1 >= step_;
+    if (live && p == j) {
+      slot_stamp_[base + k] = step_;
       return &slot_xi_[(base + k) * 3];
     }
-    if (p < 0 && free_slot < 0) free_slot = k;
+    if (!live && free_slot < 0) free_slot = k;
   }
   if (free_slot < 0) {
     overflow_ = true;  // more than kSlots contacts on one sphere: reported as a capacity error
     return nullptr;
   }
   slot_partner_[base + free_slot] = j;
-  slot_used_[base + free_slot] = 1;
+  slot_stamp_[base + free_slot] = step_;
   double* xi = &slot_xi_[(base + free_slot) * 3];
   xi[0] = xi[1] = xi[2] = 0;
   return xi;
@@ -404,13 +413,11 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
     fx_[i] = fy_[i] = tx_[i] = ty_[i] = tz_[i] = 0;
     fz_[i] = inv_mass_[i] > 0 ? -g / inv_mass_[i] : 0.0;
   }
-  std::fill(slot_used_.begin(), slot_used_.begin() + std::size_t(count_) * kSlots, 0);
 
   // Sphere-sphere contacts.
   for (int k = 0; k < pairs_; ++k) {
     const int i = pair_i_[k], j = pair_j_[k];
-    double dx = x_[j] - x_[i];
-    dx -= width_m_ * std::round(dx / width_m_);
+    const double dx = nearest_image(x_[j] - x_[i], width_m_);
     const V3 d(dx, y_[j] - y_[i], z_[j] - z_[i]);
     const double dist = d.norm();
     const double ri = radius_[i], rj = radius_[j];
@@ -439,9 +446,6 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
     tx_[i] += Ti.x() + roll.on_a.x(); ty_[i] += Ti.y() + roll.on_a.y(); tz_[i] += Ti.z() + roll.on_a.z();
     tx_[j] += Tj.x() + roll.on_b.x(); ty_[j] += Tj.y() + roll.on_b.y(); tz_[j] += Tj.z() + roll.on_b.z();
   }
-  // Springs of contacts that ended are freed.
-  for (std::size_t s = 0, e = std::size_t(count_) * kSlots; s < e; ++s)
-    if (!slot_used_[s]) slot_partner_[s] = -1;
 
   // Machine walls: the blade, the hopper's front wall, the platform. The walls move (the pass
   // and the vibration) along y only; they do not spin.
@@ -464,13 +468,14 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
         dy = 0;
         dz = z_[i] - platform_z_;
       }
-      const double dist = std::sqrt(dy * dy + dz * dz);
       const std::size_t ws = std::size_t(i) * kWalls + w;
-      const double overlap = r - dist;
-      if (overlap <= 0 || dist <= 0) {
+      const double dist2 = dy * dy + dz * dz;
+      if (dist2 >= r * r || dist2 <= 0) {  // apart (most spheres, most walls): no square root
         wall_used_[ws] = 0;
         continue;
       }
+      const double dist = std::sqrt(dist2);
+      const double overlap = r - dist;
       const V3 n(0, -dy / dist, -dz / dist);  // from the sphere towards the wall
       const V3 wi(wx_[i], wy_[i], wz_[i]), vi(vx_[i], vy_[i], vz_[i]);
       const V3 v_rel = vi + wi.cross(r * n) - wall_v;
@@ -500,9 +505,9 @@ void WindowDem::integrate(double dt) noexcept {
     const double ii = inv_inertia_[i];
     wx_[i] += tx_[i] * ii * dt; wy_[i] += ty_[i] * ii * dt; wz_[i] += tz_[i] * ii * dt;
     x_[i] += vx_[i] * dt; y_[i] += vy_[i] * dt; z_[i] += vz_[i] * dt;
-    x_[i] -= width_m_ * std::floor(x_[i] / width_m_);
-    double mx = x_[i] - built_x_[i];
-    mx -= width_m_ * std::round(mx / width_m_);
+    if (x_[i] < 0) x_[i] += width_m_;
+    else if (x_[i] >= width_m_) x_[i] -= width_m_;
+    const double mx = nearest_image(x_[i] - built_x_[i], width_m_);
     const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
     max_move2_ = std::max(max_move2_, mx * mx + my * my + mz * mz);
     if (!(std::isfinite(vx_[i]) && std::isfinite(vy_[i]) && std::isfinite(vz_[i]))) diverged_ = true;
@@ -567,6 +572,7 @@ void WindowDem::retire(double y_back, bool measuring) noexcept {
       const int p = slot_partner_[std::size_t(i) * kSlots + k];
       const int np = p >= 0 ? remap_[p] : -1;
       slot_partner_[std::size_t(t) * kSlots + k] = np;
+      slot_stamp_[std::size_t(t) * kSlots + k] = slot_stamp_[std::size_t(i) * kSlots + k];
       if (t != i)
         std::memcpy(&slot_xi_[(std::size_t(t) * kSlots + k) * 3], &slot_xi_[(std::size_t(i) * kSlots + k) * 3],
                     sizeof(double) * 3);
@@ -650,6 +656,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   auto out_of_time = [&]() { return (steps & 127) == 0 && std::chrono::steady_clock::now() >= deadline; };
 
   auto one_step = [&](double speed, double freq, double amp, bool measuring) {
+    step_ = steps + 2;  // slot stamps: a stamp of step_ - 1 is last step's contact
     const double w = 2 * kPi * freq;
     // The recoater: cruise position plus the vibration (along y, A sin(w t)).
     rc.vy = speed + amp * w * std::cos(w * time_s_);

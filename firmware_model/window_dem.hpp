@@ -154,7 +154,7 @@ class WindowDem {
   int count_ = 0;
   // Contact history: per sphere, kSlots springs of pairs with a partner of higher index.
   std::vector<int> slot_partner_;
-  std::vector<std::uint8_t> slot_used_;
+  std::vector<std::uint64_t> slot_stamp_;  // step_ of the slot's last contact
   std::vector<double> slot_xi_;
   std::vector<std::uint8_t> wall_used_;
   std::vector<double> wall_xi_;
@@ -189,6 +189,7 @@ class WindowDem {
   int bin_base_ = 0, bins_in_segment_ = 0;
   // Run state.
   std::uint64_t random_key_ = 0, random_counter_ = 0;
+  std::uint64_t step_ = 0;  // steps of this run (slot stamps)
   double time_s_ = 0, cruise_y_ = 0, silica_number_fraction_ = 0;
   double rolling_[2] = {0, 0};
   int lost_ahead_ = 0;
