@@ -3,6 +3,8 @@ file(GLOB recoat_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recoa
 add_executable(recoat ${recoat_cli_sources})
 target_link_libraries(recoat PRIVATE recoat_sim nlohmann_json::nlohmann_json CLI11::CLI11
                       MPI::MPI_CXX)  # sweep_mpi.cpp: `recoat sweep` under mpirun; sim stays free of MPI
+# The shipped calibration (tools/recoat/data/calibration.json) is read from the source tree.
+target_compile_definitions(recoat PRIVATE RECOAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The effects benchmark's two programs (`recoat bench --effects` runs both, found beside
 # `recoat`): the reference spreading case linked against the engine as built

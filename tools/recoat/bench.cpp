@@ -7,6 +7,7 @@
 // Prints a table, or with --json one object {"cases": [...]} (keys in docs/cli.md).
 #include "tools/recoat/bench_cases.hpp"
 #include "tools/recoat/commands.hpp"
+#include "tools/recoat/bench_realtime.hpp"
 #include "tools/recoat/effects_bench_case.hpp"
 
 #include <nlohmann/json.hpp>
@@ -44,6 +45,8 @@ struct BenchOptions {
   bool effects = false;      // the effects benchmark instead of the engine cases
   int effects_repeats = 5;
   bool effects_callgrind = false;
+  int realtime_layers = 100;  // the real-time benchmark's job length; 0 = skip it
+  bool realtime_only = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -365,6 +368,7 @@ void run_bench(const BenchOptions& in) {
     opt.dense_steps = 1000;
   }
   nlohmann::json cases = nlohmann::json::array();
+  if (opt.realtime_only) opt.elements.clear();
   for (int elements : opt.elements)
     for (std::size_t n : opt.sizes)
     for (int threads : opt.threads) {
@@ -386,7 +390,10 @@ void run_bench(const BenchOptions& in) {
         cases.push_back(phase);
       }
     }
-  if (opt.json) std::cout << nlohmann::json{{"cases", cases}}.dump(2) << "\n";
+  nlohmann::json out{{"cases", cases}};
+  const int rt_layers = opt.quick ? std::min(opt.realtime_layers, 5) : opt.realtime_layers;
+  if (rt_layers > 0) out["realtime"] = realtime_bench(rt_layers, opt.json);
+  if (opt.json) std::cout << out.dump(2) << "\n";
 }
 
 }  // namespace
@@ -405,6 +412,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--threads", opt->threads, "thread counts to run each case with, 0 = every core (default 1 0)");
   cmd->add_flag("--quick", opt->quick, "a small, fast version (2000 grains) to check the command works");
   cmd->add_flag("--json", opt->json, "print one JSON object instead of the table");
+  cmd->add_option("--realtime-layers", opt->realtime_layers,
+                  "layers of the real-time benchmark's job (default 100; 0 skips it)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_flag("--realtime-only", opt->realtime_only, "only the real-time benchmark (no engine cases)");
   cmd->add_flag("--effects", opt->effects,
                 "the effects benchmark instead: the spreading case with cohesion and drag off, against a "
                 "build without them, and the cost of each when on");

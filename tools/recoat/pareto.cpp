@@ -1,0 +1,242 @@
+// `recoat pareto`: what accuracy costs in time (issue 5, docs/accuracy.md). Each fidelity
+// setting predicts the reference point (the reference study's 160 mm/s, 3:7, 0.28 mm layer at
+// 100 Hz, 0.05 mm), and is compared with the finest full-engine run on the same inputs (step
+// 0.1 of the Rayleigh time, several seeds). Printed as a table, written as JSON and an SVG chart
+// (error against wall time, log axes) with the Pareto front marked.
+//
+// The settings: the fitted tier; the window DEM at its default settings and with one reduction
+// choice changed at a time (width, stiffness, step, measured length, grain scale, shape
+// stand-in), each with the calibration map fitted for it on the calibration file's own
+// full-engine points (so every window point is calibrated the same way, none by hand); the full
+// engine at its default step and at a coarse one.
+#include "tools/recoat/commands.hpp"
+#include "tools/recoat/realtime_common.hpp"
+
+#include "firmware_model/calibration_fit.hpp"
+#include "firmware_model/realtime_predictor.hpp"
+#include "sim/calibration/calibration_file.hpp"
+#include "sim/output/svg_chart.hpp"
+#include "sim/process/full_engine_predictor.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace recoat::cli {
+namespace {
+
+struct ParetoPoint {
+  std::string setting;
+  std::string tier;  // fitted, window_dem, full_engine
+  double wall_s = 0;
+  double porosity = 0;
+  double error_pp = 0;
+  bool on_front = false;
+  std::string note;
+};
+
+struct WindowVariant {
+  std::string name;
+  firmware::WindowSettings settings;
+  double silica_rolling = -1;  // < 0: the calibration's
+};
+
+std::vector<WindowVariant> window_variants(bool quick) {
+  std::vector<WindowVariant> v;
+  const firmware::WindowSettings base;
+  v.push_back({"window default (0.6 mm wide, E x 0.1, step 0.25, 2 mm measured)", base, -1});
+  if (quick) return v;
+  auto with = [&](const char* name, auto change, double rolling = -1) {
+    firmware::WindowSettings s = base;
+    change(s);
+    v.push_back({name, s, rolling});
+  };
+  with("window quasi-2D (0.48 mm wide)", [](auto& s) { s.width_mm = 0.48; });
+  with("window wide (1.2 mm)", [](auto& s) { s.width_mm = 1.2; });
+  with("window stiffer (E x 0.3)", [](auto& s) { s.stiffness_factor = 0.3; });
+  with("window softer (E x 0.03)", [](auto& s) { s.stiffness_factor = 0.03; });
+  with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
+  with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
+  with("window short (1 mm measured)", [](auto& s) { s.measure_mm = 1.0; s.warmup_mm = 0.5; });
+  with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
+  with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
+  with("window no shape stand-in (silica mu_r 0.05)", [](auto&) {}, 0.05);
+  return v;
+}
+
+void mark_front(std::vector<ParetoPoint>& pts) {
+  // On the front: no other point is at least as fast and at least as accurate, and better in one.
+  for (auto& p : pts) {
+    p.on_front = true;
+    for (const auto& q : pts)
+      if (&q != &p && q.wall_s <= p.wall_s && std::abs(q.error_pp) <= std::abs(p.error_pp) &&
+          (q.wall_s < p.wall_s || std::abs(q.error_pp) < std::abs(p.error_pp)))
+        p.on_front = false;
+  }
+}
+
+}  // namespace
+
+void add_pareto_command(CLI::App& app) {
+  struct Options {
+    std::string calibration;
+    std::string out = "out/pareto";
+    int reference_seeds = 3;
+    double reference_step_fraction = 0.1;
+    bool quick = false;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("pareto", "each fidelity setting's porosity error against its wall time");
+  cmd->add_option("--calibration", opt->calibration, "calibration file whose points fit each window map (default: shipped)");
+  cmd->add_option("--out", opt->out, "directory for pareto.json, pareto.svg and the cached reference run (default out/pareto)");
+  cmd->add_option("--reference-seeds", opt->reference_seeds, "seeds of the finest full-engine run (default 3)");
+  cmd->add_option("--reference-step-fraction", opt->reference_step_fraction,
+                  "its time step, fraction of the Rayleigh time (default 0.1)");
+  cmd->add_flag("--quick", opt->quick, "one window setting, a one-seed reference: checks the command works");
+  cmd->add_flag("--json", opt->json, "print pareto.json on stdout");
+  cmd->callback([opt] {
+    std::ostream& info = opt->json ? std::cerr : std::cout;
+    try {
+      namespace fs = std::filesystem;
+      fs::create_directories(opt->out);
+      const firmware::WindowSettings base;
+      const std::string cal_path = opt->calibration.empty() ? shipped_calibration_path() : opt->calibration;
+      const sim::CalibrationRecord record = sim::read_calibration_file(cal_path, base);
+      std::vector<firmware::CalibrationPoint> fit_points;
+      for (const auto& p : record.points)
+        if (!p.validation) fit_points.push_back(p.point);
+      firmware::LayerCommands ref;  // the reference point: the defaults of LayerCommands
+      ref.segments[0] = {180.0, 160.0, 100.0, 0.05};
+      const int seeds = opt->quick ? 1 : opt->reference_seeds;
+
+      // The reference, cached: the finest full-engine run takes minutes.
+      const std::string ref_file = opt->out + "/reference.json";
+      nlohmann::json reference;
+      {
+        std::ifstream in(ref_file);
+        if (in) {
+          try {
+            in >> reference;
+          } catch (const std::exception&) {
+            reference = nullptr;
+          }
+        }
+        if (!reference.is_object() || reference.value("seeds", 0) != seeds ||
+            reference.value("time_step_fraction", 0.0) != opt->reference_step_fraction) {
+          info << "reference: the full engine at step " << opt->reference_step_fraction << " of the Rayleigh time, "
+               << seeds << " seed(s) (minutes) ...\n";
+          sim::FullEngineOptions fo;
+          fo.seeds = seeds;
+          fo.extra_overrides = {"engine.time_step_fraction=" + std::to_string(opt->reference_step_fraction)};
+          sim::FullEnginePredictor full(fo);
+          const firmware::Prediction p = full.predict(ref, 1e9);
+          if (p.error != firmware::PredictError::none)
+            throw std::runtime_error(std::string("reference run failed: ") + p.message.data());
+          reference = {{"porosity", p.porosity}, {"porosity_sd", p.porosity_sd}, {"seeds", seeds},
+                       {"time_step_fraction", opt->reference_step_fraction}, {"wall_s", p.compute_s / seeds}};
+          std::ofstream(ref_file) << reference.dump(2) << "\n";
+        } else {
+          info << "reference: cached in " << ref_file << "\n";
+        }
+      }
+      const double ref_porosity = reference["porosity"].get<double>();
+      std::vector<ParetoPoint> pts;
+      auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, std::string note = "") {
+        pts.push_back({std::move(setting), std::move(tier), wall_s, porosity, 100.0 * (porosity - ref_porosity), false,
+                       std::move(note)});
+        const auto& p = pts.back();
+        info << "  " << p.setting << ": porosity " << p.porosity << ", error " << p.error_pp << " pp, " << p.wall_s
+             << " s\n";
+      };
+
+      // The fitted tier: the shipped calibration's.
+      {
+        firmware::RealtimePredictor rt(base, record.calibration);
+        const auto t0 = std::chrono::steady_clock::now();
+        firmware::Prediction p;
+        for (int k = 0; k < 1000; ++k) p = rt.predict_fitted(ref);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 1000;
+        add("fitted tier", "fitted", s, p.porosity);
+      }
+      // The window settings, each with its own map fitted on the calibration points.
+      for (const WindowVariant& v : window_variants(opt->quick)) {
+        const double rolling = v.silica_rolling >= 0 ? v.silica_rolling : record.calibration.silica_rolling_friction;
+        info << v.name << ": fitting its map on " << fit_points.size() << " points ...\n";
+        firmware::Calibration cal =
+            firmware::fit_calibration(fit_points, v.settings, firmware::SandAndMachine{}, {rolling});
+        cal.fitted_coefficients = record.calibration.fitted_coefficients;
+        cal.fitted_residual_sd = record.calibration.fitted_residual_sd;
+        firmware::RealtimePredictor rt(v.settings, cal);
+        const firmware::Prediction p = rt.predict(ref, 1e9);
+        if (p.fidelity != firmware::Fidelity::window_dem)
+          throw std::runtime_error(v.name + ": " + p.message.data());
+        add(v.name, "window_dem", p.compute_s, p.porosity);
+      }
+      // The full engine itself at its default and a coarse step, one seed each.
+      if (!opt->quick) {
+        for (double f : {0.2, 0.4}) {
+          sim::FullEngineOptions fo;
+          fo.extra_overrides = {"engine.time_step_fraction=" + std::to_string(f)};
+          sim::FullEnginePredictor full(fo);
+          info << "full engine, step " << f << " ...\n";
+          const firmware::Prediction p = full.predict(ref, 1e9);
+          if (p.error != firmware::PredictError::none)
+            throw std::runtime_error(std::string("full engine run failed: ") + p.message.data());
+          char name[64];
+          std::snprintf(name, sizeof name, "full engine, step %.1f, 1 seed", f);
+          add(name, "full_engine", p.compute_s, p.porosity);
+        }
+      }
+      mark_front(pts);
+
+      nlohmann::json j;
+      j["reference"] = reference;
+      j["reference"]["commands"] = commands_json(ref);
+      j["calibration_file"] = cal_path;
+      j["points"] = nlohmann::json::array();
+      for (const auto& p : pts)
+        j["points"].push_back({{"setting", p.setting}, {"tier", p.tier}, {"wall_s", p.wall_s},
+                               {"porosity", p.porosity}, {"porosity_error_pp", p.error_pp}, {"on_front", p.on_front}});
+      std::ofstream(opt->out + "/pareto.json") << j.dump(2) << "\n";
+
+      // The chart: |error| against wall time, log axes; the front joined.
+      sim::Chart chart;
+      chart.title = "What accuracy costs: porosity error against wall time (reference point)";
+      chart.x = {"wall time per layer, s", true};
+      chart.y = {"|porosity error|, percentage points", true};
+      sim::ChartSeries front{"Pareto front", {}, true};
+      sim::ChartSeries others{"other settings", {}, false};
+      others.hollow_marker = true;
+      std::vector<ParetoPoint> sorted = pts;
+      std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.wall_s < b.wall_s; });
+      for (const auto& p : sorted)
+        (p.on_front ? front : others).points.push_back({p.wall_s, std::max(std::abs(p.error_pp), 0.01), 0});
+      chart.series = {front, others};
+      chart.notes.push_back("reference: full engine at step " + std::to_string(opt->reference_step_fraction) + ", " +
+                            std::to_string(seeds) + " seed(s), porosity " + std::to_string(ref_porosity));
+      chart.notes.push_back("errors under 0.01 pp are drawn at 0.01 pp");
+      sim::write_svg_chart(opt->out + "/pareto.svg", chart);
+
+      if (opt->json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::printf("%-58s %10s %9s %9s %s\n", "setting", "wall_s", "porosity", "error_pp", "front");
+        for (const auto& p : pts)
+          std::printf("%-58s %10.4g %9.4f %+9.2f %s\n", p.setting.c_str(), p.wall_s, p.porosity, p.error_pp,
+                      p.on_front ? "*" : "");
+        std::printf("reference %.4f +- %.4f (%d seeds); wrote %s/pareto.json and pareto.svg\n", ref_porosity,
+                    reference.value("porosity_sd", 0.0), seeds, opt->out.c_str());
+      }
+    } catch (const std::exception& e) {
+      report_error("pareto", e.what());
+      set_exit_code(1);
+    }
+  });
+}
+
+}  // namespace recoat::cli

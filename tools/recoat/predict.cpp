@@ -1,0 +1,97 @@
+// `recoat predict`: one layer's commands from the command line, one prediction (docs/cli.md).
+// The real-time predictor by default (the window DEM behind its fidelity ladder, with the
+// shipped calibration); `--model full` asks the full engine on the same inputs, so a single
+// point can be checked against `recoat run`; `--model fitted` the fast tier alone.
+#include "tools/recoat/commands.hpp"
+#include "tools/recoat/realtime_common.hpp"
+
+#include "firmware_model/realtime_predictor.hpp"
+#include "sim/process/full_engine_predictor.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace recoat::cli {
+
+void add_predict_command(CLI::App& app) {
+  struct Options {
+    CommandOptions commands;
+    std::string model = "realtime";
+    std::string calibration;
+    bool no_calibration = false;
+    double deadline_s = 1.0;
+    int seeds = 1;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("predict", "predict one layer's porosity from its commands");
+  add_command_options(cmd, opt->commands);
+  cmd->add_option("--model", opt->model, "realtime (default), fitted or full (the full engine)");
+  cmd->add_option("--calibration", opt->calibration, "calibration file (default: the shipped one)");
+  cmd->add_flag("--no-calibration", opt->no_calibration, "the window DEM's raw porosity, no fitted tier");
+  cmd->add_option("--deadline", opt->deadline_s, "seconds the prediction may take (default 1)");
+  cmd->add_option("--seeds", opt->seeds, "--model full: runs averaged (default 1)");
+  cmd->add_flag("--json", opt->json, "print one JSON object");
+  cmd->callback([opt] {
+    firmware::LayerCommands c;
+    try {
+      c = layer_commands(opt->commands);
+      std::array<char, 96> why{};
+      if (!firmware::check_commands(c, why)) throw std::invalid_argument(why.data());
+      if (opt->model != "realtime" && opt->model != "fitted" && opt->model != "full")
+        throw std::invalid_argument("--model " + opt->model + ": expected realtime, fitted or full");
+      if (!(opt->deadline_s > 0)) throw std::invalid_argument("--deadline must be > 0 s");
+    } catch (const std::exception& e) {
+      report_error("predict", e.what());
+      set_exit_code(2);
+      return;
+    }
+    try {
+      firmware::Prediction p;
+      nlohmann::json j;
+      if (opt->model == "full") {
+        sim::FullEngineOptions fo;
+        fo.seeds = opt->seeds;
+        sim::FullEnginePredictor full(fo);
+        p = full.predict(c, opt->deadline_s);
+        j["calibration"] = nullptr;
+      } else {
+        const firmware::WindowSettings settings;
+        firmware::Calibration cal;
+        if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
+        firmware::RealtimePredictor rt(settings, cal);
+        if (c.substrate == firmware::Substrate::previous_layer) {
+          // The layer below is this predictor's own: lay it first with the same commands.
+          firmware::LayerCommands below = c;
+          below.substrate = firmware::Substrate::rough_floor;
+          rt.predict(below, 1e9);
+          c.layer = 1;
+        }
+        p = opt->model == "fitted" ? rt.predict_fitted(c) : rt.predict(c, opt->deadline_s);
+        j["calibration"] = opt->no_calibration ? nlohmann::json(nullptr)
+                                               : nlohmann::json(opt->calibration.empty() ? shipped_calibration_path()
+                                                                                         : opt->calibration);
+      }
+      j.update(prediction_json(p));
+      j["model"] = opt->model;
+      j["commands"] = commands_json(c);
+      if (opt->json) {
+        std::cout << j.dump(2) << "\n";
+      } else if (p.fidelity == firmware::Fidelity::none) {
+        std::printf("no prediction: %s (%s)\n", firmware::predict_error_name(p.error), p.message.data());
+      } else {
+        std::printf("porosity %.4f +- %.4f  fidelity %s  compute %.3f s  deadline %s%s%s\n", p.porosity,
+                    p.porosity_sd, firmware::fidelity_name(p.fidelity), p.compute_s,
+                    p.deadline_met ? "met" : "MISSED", p.message[0] ? "  -- " : "", p.message.data());
+      }
+      if (p.error == firmware::PredictError::invalid_commands) set_exit_code(2);
+      else if (p.fidelity == firmware::Fidelity::none) set_exit_code(1);
+    } catch (const std::exception& e) {
+      report_error("predict", e.what());
+      set_exit_code(1);
+    }
+  });
+}
+
+}  // namespace recoat::cli

@@ -1,0 +1,105 @@
+// Shared pieces of the real-time commands (realtime_common.hpp).
+#include "tools/recoat/realtime_common.hpp"
+
+#include "sim/calibration/calibration_file.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace recoat::cli {
+
+std::string shipped_calibration_path() { return std::string(RECOAT_SOURCE_DIR) + "/tools/recoat/data/calibration.json"; }
+
+void add_command_options(CLI::App* cmd, CommandOptions& o) {
+  cmd->add_option("--speed", o.speed_mm_s, "recoater speed, mm/s (default 160)");
+  cmd->add_option("--frequency", o.frequency_Hz, "vibration frequency, Hz (default 100)");
+  cmd->add_option("--amplitude", o.amplitude_mm, "vibration amplitude, mm (default 0.05)");
+  cmd->add_option("--thickness", o.thickness_mm, "layer thickness, mm (default 0.28)");
+  cmd->add_option("--mix", o.mix, "silica:ceramsite by mass, e.g. 3:7 (overrides --silica-mass-fraction)");
+  cmd->add_option("--silica-mass-fraction", o.silica_mass_fraction, "silica's share by mass (default 0.3)");
+  cmd->add_option("--pass-length", o.pass_length_mm, "pass length, mm (default 180, the 1:10 bench)");
+  cmd->add_option("--segments", o.segments,
+                  "stretches of the pass, LENGTH_MM:SPEED_MM_S[:FREQ_HZ:AMP_MM] each (replaces --speed etc.)");
+  cmd->add_option("--substrate", o.substrate, "rough_floor (first layer) or previous_layer");
+}
+
+firmware::LayerCommands layer_commands(const CommandOptions& o) {
+  firmware::LayerCommands c;
+  c.thickness_mm = o.thickness_mm;
+  c.silica_mass_fraction = o.silica_mass_fraction;
+  if (!o.mix.empty()) {
+    double a = 0, b = 0;
+    char colon = 0;
+    std::istringstream in(o.mix);
+    if (!(in >> a >> colon >> b) || colon != ':' || !(a >= 0 && b >= 0 && a + b > 0) || !in.eof())
+      throw std::invalid_argument("--mix " + o.mix + ": expected SILICA:CERAMSITE, e.g. 3:7");
+    c.silica_mass_fraction = a / (a + b);
+  }
+  if (o.substrate == "rough_floor") c.substrate = firmware::Substrate::rough_floor;
+  else if (o.substrate == "previous_layer") c.substrate = firmware::Substrate::previous_layer;
+  else throw std::invalid_argument("--substrate " + o.substrate + ": expected rough_floor or previous_layer");
+  if (o.segments.empty()) {
+    c.segment_count = 1;
+    c.segments[0] = {o.pass_length_mm, o.speed_mm_s, o.frequency_Hz, o.amplitude_mm};
+  } else {
+    if (int(o.segments.size()) > firmware::kMaxSegments)
+      throw std::invalid_argument("--segments: at most " + std::to_string(firmware::kMaxSegments) + " segments");
+    c.segment_count = int(o.segments.size());
+    for (std::size_t i = 0; i < o.segments.size(); ++i) {
+      std::vector<double> v;
+      std::istringstream in(o.segments[i]);
+      std::string part;
+      while (std::getline(in, part, ':')) {
+        std::size_t used = 0;
+        double x = 0;
+        try {
+          x = std::stod(part, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != part.size() || part.empty())
+          throw std::invalid_argument("--segments " + o.segments[i] + ": '" + part + "' is not a number");
+        v.push_back(x);
+      }
+      if (v.size() != 2 && v.size() != 4)
+        throw std::invalid_argument("--segments " + o.segments[i] + ": expected LENGTH:SPEED or LENGTH:SPEED:FREQ:AMP");
+      c.segments[i] = {v[0], v[1], v.size() == 4 ? v[2] : o.frequency_Hz, v.size() == 4 ? v[3] : o.amplitude_mm};
+    }
+  }
+  return c;
+}
+
+firmware::Calibration load_calibration(const std::string& path, const firmware::WindowSettings& settings) {
+  return sim::read_calibration_file(path.empty() ? shipped_calibration_path() : path, settings).calibration;
+}
+
+nlohmann::json prediction_json(const firmware::Prediction& p) {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json profile = nlohmann::json::array();
+  for (int k = 0; k < p.profile_cells; ++k) profile.push_back(number(p.profile[k]));
+  const bool answer = p.fidelity != firmware::Fidelity::none;
+  return {{"porosity", answer ? number(p.porosity) : nlohmann::json(nullptr)},
+          {"porosity_sd", answer ? number(p.porosity_sd) : nlohmann::json(nullptr)},
+          {"porosity_profile", profile},
+          {"fidelity", firmware::fidelity_name(p.fidelity)},
+          {"compute_s", p.compute_s},
+          {"deadline_met", p.deadline_met},
+          {"error", firmware::predict_error_name(p.error)},
+          {"message", std::string(p.message.data())}};
+}
+
+nlohmann::json commands_json(const firmware::LayerCommands& c) {
+  nlohmann::json segs = nlohmann::json::array();
+  for (int i = 0; i < c.segment_count; ++i)
+    segs.push_back({{"length_mm", c.segments[i].length_mm},
+                    {"speed_mm_s", c.segments[i].speed_mm_s},
+                    {"frequency_Hz", c.segments[i].frequency_Hz},
+                    {"amplitude_mm", c.segments[i].amplitude_mm}});
+  return {{"thickness_mm", c.thickness_mm},
+          {"silica_mass_fraction", c.silica_mass_fraction},
+          {"substrate", c.substrate == firmware::Substrate::rough_floor ? "rough_floor" : "previous_layer"},
+          {"segments", segs}};
+}
+
+}  // namespace recoat::cli
