@@ -88,6 +88,7 @@ void add_pareto_command(CLI::App& app) {
     int reference_seeds = 3;
     double reference_step_fraction = 0.1;
     bool quick = false;
+    bool reference_only = false;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -98,18 +99,13 @@ void add_pareto_command(CLI::App& app) {
   cmd->add_option("--reference-step-fraction", opt->reference_step_fraction,
                   "its time step, fraction of the Rayleigh time (default 0.1)");
   cmd->add_flag("--quick", opt->quick, "one window setting, a one-seed reference: checks the command works");
+  cmd->add_flag("--reference-only", opt->reference_only, "only run (or show) the cached reference run");
   cmd->add_flag("--json", opt->json, "print pareto.json on stdout");
   cmd->callback([opt] {
     std::ostream& info = opt->json ? std::cerr : std::cout;
     try {
       namespace fs = std::filesystem;
       fs::create_directories(opt->out);
-      const firmware::WindowSettings base;
-      const std::string cal_path = opt->calibration.empty() ? shipped_calibration_path() : opt->calibration;
-      const sim::CalibrationRecord record = sim::read_calibration_file(cal_path, base);
-      std::vector<firmware::CalibrationPoint> fit_points;
-      for (const auto& p : record.points)
-        if (!p.validation) fit_points.push_back(p.point);
       firmware::LayerCommands ref;  // the reference point: the defaults of LayerCommands
       ref.segments[0] = {180.0, 160.0, 100.0, 0.05};
       const int seeds = opt->quick ? 1 : opt->reference_seeds;
@@ -145,6 +141,18 @@ void add_pareto_command(CLI::App& app) {
         }
       }
       const double ref_porosity = reference["porosity"].get<double>();
+      if (opt->reference_only) {
+        if (opt->json) std::cout << nlohmann::json{{"reference", reference}}.dump(2) << "\n";
+        else std::printf("reference %.4f +- %.4f (%d seeds), cached in %s\n", ref_porosity,
+                         reference.value("porosity_sd", 0.0), seeds, ref_file.c_str());
+        return;
+      }
+      const firmware::WindowSettings base;
+      const std::string cal_path = opt->calibration.empty() ? shipped_calibration_path() : opt->calibration;
+      const sim::CalibrationRecord record = sim::read_calibration_file(cal_path, base);
+      std::vector<firmware::CalibrationPoint> fit_points;
+      for (const auto& p : record.points)
+        if (!p.validation) fit_points.push_back(p.point);
       std::vector<ParetoPoint> pts;
       auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, std::string note = "") {
         pts.push_back({std::move(setting), std::move(tier), wall_s, porosity, 100.0 * (porosity - ref_porosity), false,
