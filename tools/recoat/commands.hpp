@@ -11,6 +11,7 @@ void add_run_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 // A subcommand's action sets the process exit code here (0 success, 1 runtime failure,
 // 2 bad input); main() returns it.

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   recoat::cli::add_bench_command(app);
   recoat::cli::add_sweep_command(app);
   recoat::cli::add_effects_command(app);
+  recoat::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,405 @@
+// `recoat calibrate`: fits the real-time core's calibration (firmware_model/calibration.hpp) to
+// full-engine runs over a design of experiments, and writes it as DIR/calibration.json
+// (sim/calibration/calibration_file.hpp).
+//
+// The design (docs/accuracy.md, "Calibration"; the same sweeps as tools/calibration/run_doe.sh)
+// is a set of `recoat sweep` runs of the short default job (sim/scene/short_default.hpp) with the
+// bond shear test off, at 100 Hz: a speed x silica-fraction grid, two thicknesses, two vibration
+// amplitudes, and four held-out validation points. With --doe DIR the sweeps' results already in
+// DIR are read (each subdirectory holding a sweep.json; those whose name begins with
+// "validation" are held out); without it the design is run first, as child processes
+// `recoat sweep` of this binary into OUT/doe/ (resumable: a rerun redoes only missing runs).
+// The calibration points go to firmware::fit_calibration; the held-out points are predicted with
+// the fitted calibration (window DEM mapped, and the fitted tier) and compared with the full
+// engine. Options and every --json key: docs/cli.md.
+#include "tools/recoat/commands.hpp"
+
+#include "firmware_model/calibration_fit.hpp"
+#include "firmware_model/realtime_predictor.hpp"
+#include "sim/calibration/calibration_file.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/scene/short_default.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace recoat::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CalibrateOptions {
+  std::string out_dir = "out/calibration";
+  std::string doe_dir;
+  int jobs = 2;
+  int seeds = 2;
+  bool quick = false;
+  bool json = false;
+  std::vector<double> rolling = {0.0, 0.05, 0.10, 0.15, 0.20, 0.30, 0.40, 0.50};
+};
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One sweep of the design: the full product of its lists (each key named, a single value where
+// the sweep does not vary it, so that every sweep.json carries each point's full commands).
+struct DesignSweep {
+  std::string name;  // subdirectory; "validation*" = held out
+  std::string speeds, fractions, thicknesses, amplitudes;
+};
+
+// The design of experiments (docs/accuracy.md "Calibration"; tools/calibration/run_doe.sh runs
+// the same sweeps). 100 Hz throughout.
+const std::vector<DesignSweep> kDesign = {
+    {"grid_A", "120,160,200", "0.1,0.3,0.5", "0.28", "0.05"},  // speed x silica fraction
+    {"grid_B", "160", "0.3", "0.22,0.34", "0.05"},            // layer thickness
+    {"grid_C", "160", "0.3", "0.28", "0.0,0.1"},              // vibration amplitude
+    {"validation_1", "140", "0.2", "0.25", "0.05"},
+    {"validation_2", "180", "0.4", "0.31", "0.05"},
+    {"validation_3", "130", "0.45", "0.30", "0.08"},
+    {"validation_4", "190", "0.15", "0.24", "0.03"},
+};
+
+// --quick: seven points (the fewest fit_calibration takes: the six terms of the fitted tier and
+// one degree of freedom; three speeds, three fractions, three thicknesses, two amplitudes) and one
+// held-out point, one seed each, on a still
+// smaller job (the strip and box of tests/sim/process/recoating_run_test.cpp, a smaller charge).
+// Checks the command works; its calibration is not meant for use.
+const std::vector<DesignSweep> kQuickDesign = {
+    {"grid_A", "120,200", "0.1,0.5", "0.28", "0.05"},
+    {"grid_B", "160", "0.3", "0.22,0.34", "0.05"},
+    {"grid_C", "160", "0.3", "0.28", "0.0"},
+    {"validation_1", "140", "0.2", "0.25", "0.05"},
+};
+const std::vector<std::string> kQuickJob = {"process.strip_width_mm=0.9", "process.job_box.length_mm=3.0",
+                                            "process.measure.region_y_mm=[1.0, 2.5]", "process.sand.charge_mg=2.5"};
+
+// The overrides every design run has: the short default job, bonds off (quick: smaller still).
+std::vector<std::string> design_overrides(bool quick) {
+  std::vector<std::string> o = sim::short_default_overrides();
+  o.push_back("process.measure.bonds=false");
+  if (quick) o.insert(o.end(), kQuickJob.begin(), kQuickJob.end());
+  return o;
+}
+
+// Runs `<this binary> sweep ARGS` and waits; its stdout goes to our stderr, so that --json
+// keeps stdout to itself. Returns the exit status (128 + signal if killed).
+int run_self(const std::vector<std::string>& args) {
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  std::vector<std::string> all = {exe};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start '" + exe + " sweep': " + std::strerror(rc));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+void run_design(const std::string& doe_dir, const CalibrateOptions& opt) {
+  const auto& design = opt.quick ? kQuickDesign : kDesign;
+  const int seeds = opt.quick ? 1 : opt.seeds;
+  for (const auto& s : design) {
+    std::vector<std::string> args = {"sweep", "--seeds", std::to_string(seeds), "--jobs", std::to_string(opt.jobs),
+                                     "--out", doe_dir + "/" + s.name};
+    for (const auto& o : design_overrides(opt.quick)) {
+      args.push_back("--set");
+      args.push_back(o);
+    }
+    for (const auto& v : {"speed_mm_s=" + s.speeds, "silica_mass_fraction=" + s.fractions,
+                          "layer_thickness_mm=" + s.thicknesses, "amplitude_mm=" + s.amplitudes,
+                          std::string("frequency_Hz=100")}) {
+      args.push_back("--vary");
+      args.push_back(v);
+    }
+    std::cerr << "calibrate: sweep " << s.name << " into " << doe_dir << "/" << s.name << "\n" << std::flush;
+    const int status = run_self(args);
+    // A sweep with failed runs exits 1 but keeps the others' results: those points are used.
+    if (status == 1)
+      std::cerr << "calibrate: sweep " << s.name << " had failed runs (see its sweep.json failed_runs); "
+                << "its other points are used\n";
+    else if (status != 0)
+      throw std::runtime_error("sweep " + s.name + " exited with status " + std::to_string(status));
+  }
+}
+
+// A full-engine point read back from a sweep.
+struct DoePoint {
+  firmware::CalibrationPoint point;
+  bool validation = false;
+  std::string sweep, label;
+  std::vector<std::string> overrides;  // the sweep's --set list
+};
+
+double number_or(const json& j, const char* key, double fallback) {
+  auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+// Reads every DIR/<sub>/sweep.json: each point's commands are taken from the scene the sweep ran
+// (its scene, --set overrides and the point's swept values, parsed as the sweep parsed them), so
+// a key the sweep did not vary has the value the run had.
+std::vector<DoePoint> read_doe(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw BadInput("--doe " + dir + ": not a directory");
+  std::vector<fs::path> subs;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && fs::exists(e.path() / "sweep.json")) subs.push_back(e.path());
+  std::sort(subs.begin(), subs.end());
+  if (subs.empty()) throw BadInput("--doe " + dir + ": no subdirectory holds a sweep.json (run the sweeps first)");
+  std::vector<DoePoint> out;
+  for (const auto& sub : subs) {
+    const std::string file = (sub / "sweep.json").string();
+    json j;
+    try {
+      std::ifstream f(file);
+      j = json::parse(f);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(file + ": " + e.what());
+    }
+    const std::string name = sub.filename().string();
+    const bool held_out = name.rfind("validation", 0) == 0;
+    const std::string scene_name = j.value("scene", std::string("<default scene>"));
+    const std::vector<std::string> overrides = j.value("overrides", std::vector<std::string>{});
+    for (const auto& p : j.at("points")) {
+      const std::string label = p.value("label", p.value("point", std::string("?")));
+      if (p.value("seeds", 0) < 1 || !p.contains("porosity_mean") || !p["porosity_mean"].is_number()) {
+        std::cerr << "calibrate: " << file << ": point '" << label << "' has no result; left out\n";
+        continue;
+      }
+      std::vector<std::string> o = overrides;
+      for (const auto& axis : j.at("swept")) {
+        const std::string column = axis.at("column").get<std::string>();
+        const json& v = p.at(column);
+        o.push_back(axis.at("key").get<std::string>() + "=" + (v.is_string() ? v.get<std::string>() : v.dump()));
+      }
+      const sim::Scene scene = scene_name == sim::kDefaultSceneOrigin ? sim::default_scene(o)
+                                                                      : sim::load_scene_file(scene_name, o);
+      if (!scene.process) throw std::runtime_error(file + ": the sweep's scene has no [process]");
+      const sim::ProcessSettings& ps = *scene.process;
+      if (ps.layers != 1)
+        throw BadInput(file + ": point '" + label + "' runs " + std::to_string(ps.layers) +
+                       " layers; calibration points are one layer on the rough floor");
+      DoePoint d;
+      d.sweep = name;
+      d.label = label;
+      d.overrides = overrides;
+      d.validation = held_out;
+      firmware::LayerCommands& c = d.point.commands;
+      c.thickness_mm = ps.layer_thickness_m * 1e3;
+      c.silica_mass_fraction = ps.sand.silica_mass_fraction;
+      c.substrate = firmware::Substrate::rough_floor;
+      c.segment_count = 1;
+      c.segments[0] = {ps.job_box.length_m * 1e3, ps.recoater.speed_m_s * 1e3, ps.vibration.frequency_Hz,
+                       ps.vibration.amplitude_m * 1e3};
+      d.point.porosity = p["porosity_mean"].get<double>();
+      d.point.porosity_sd = number_or(p, "porosity_sd", 0.0);
+      d.point.seeds = p.value("kept_seeds", p.value("seeds", 1));
+      out.push_back(d);
+    }
+  }
+  return out;
+}
+
+struct Row {
+  const DoePoint* doe;
+  double window_raw, window_mapped, fitted;
+};
+
+json row_json(const Row& r) {
+  const auto& pt = r.doe->point;
+  return {{"sweep", r.doe->sweep},
+          {"label", r.doe->label},
+          {"commands", json::parse(sim::commands_json_text(pt.commands))},
+          {"full_engine_porosity", pt.porosity},
+          {"porosity_sd", pt.porosity_sd},
+          {"seeds", pt.seeds},
+          {"window_raw", r.window_raw},
+          {"window_mapped", r.window_mapped},
+          {"fitted", r.fitted},
+          {"error_pp", 100.0 * (r.window_mapped - pt.porosity)},
+          {"fitted_error_pp", 100.0 * (r.fitted - pt.porosity)}};
+}
+
+double rms_pp(const std::vector<Row>& rows, bool fitted) {
+  if (rows.empty()) return std::nan("");
+  double s = 0;
+  for (const auto& r : rows) {
+    const double e = 100.0 * ((fitted ? r.fitted : r.window_mapped) - r.doe->point.porosity);
+    s += e * e;
+  }
+  return std::sqrt(s / double(rows.size()));
+}
+
+void print_rows(const char* title, const std::vector<Row>& rows) {
+  std::printf("\n%s\n", title);
+  std::printf("%-13s %6s %6s %6s %6s  %8s %7s  %8s %8s %8s  %7s %7s\n", "sweep", "v_mm_s", "silica", "h_mm", "A_mm",
+              "full", "sd", "win_raw", "win_map", "fitted", "err_pp", "fit_pp");
+  for (const auto& r : rows) {
+    const auto& c = r.doe->point.commands;
+    std::printf("%-13s %6.0f %6.3f %6.3f %6.3f  %8.4f %7.4f  %8.4f %8.4f %8.4f  %+7.2f %+7.2f\n", r.doe->sweep.c_str(),
+                c.segments[0].speed_mm_s, c.silica_mass_fraction, c.thickness_mm, c.segments[0].amplitude_mm,
+                r.doe->point.porosity, r.doe->point.porosity_sd, r.window_raw, r.window_mapped, r.fitted,
+                100.0 * (r.window_mapped - r.doe->point.porosity), 100.0 * (r.fitted - r.doe->point.porosity));
+  }
+}
+
+int run_calibrate(const CalibrateOptions& opt) {
+  std::string doe_dir = opt.doe_dir;
+  if (doe_dir.empty()) {
+    doe_dir = opt.out_dir + (opt.quick ? "/doe_quick" : "/doe");
+    run_design(doe_dir, opt);
+  }
+  const std::vector<DoePoint> doe = read_doe(doe_dir);
+  std::vector<firmware::CalibrationPoint> fit_points;
+  for (const auto& d : doe)
+    if (!d.validation) fit_points.push_back(d.point);
+  // The sweeps' job should be the one the full-engine predictor runs (short default, bonds off).
+  for (const auto& d : doe)
+    if (d.overrides != design_overrides(false) && d.overrides != design_overrides(true)) {
+      std::cerr << "calibrate: note: sweep " << d.sweep
+                << " was not run with the design's overrides (short default, bonds off); its porosity is for "
+                   "the job it ran\n";
+      break;
+    }
+
+  const firmware::WindowSettings settings;
+  const firmware::SandAndMachine sand;
+  const std::vector<double> candidates = opt.quick ? std::vector<double>{0.10, 0.20} : opt.rolling;
+  std::cerr << "calibrate: fitting on " << fit_points.size() << " points (" << doe.size() - fit_points.size()
+            << " held out), " << candidates.size() << " rolling-friction candidates\n"
+            << std::flush;
+  firmware::CalibrationFitReport report;
+  const firmware::Calibration cal = firmware::fit_calibration(fit_points, settings, sand, candidates, &report);
+
+  std::vector<Row> fit_rows, validation_rows;
+  std::size_t k = 0;
+  for (const auto& d : doe)
+    if (!d.validation) {
+      fit_rows.push_back({&d, report.window_raw.at(k), report.window_mapped.at(k), report.fitted.at(k)});
+      ++k;
+    }
+  firmware::RealtimePredictor predictor(settings, cal, sand);
+  for (const auto& d : doe)
+    if (d.validation) {
+      predictor.reset_job();
+      const firmware::WindowResult w = predictor.run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
+      if (w.error != firmware::PredictError::none)
+        throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label +
+                                 "' failed: " + firmware::predict_error_name(w.error));
+      const firmware::Prediction f = predictor.predict_fitted(d.point.commands);
+      validation_rows.push_back({&d, w.porosity, cal.window_offset + cal.window_scale * w.porosity, f.porosity});
+    }
+
+  sim::CalibrationRecord record;
+  record.calibration = cal;
+  record.settings = settings;
+  for (const auto& d : doe) record.points.push_back({d.point, d.validation});
+  const std::string file = opt.out_dir + "/calibration.json";
+  sim::write_calibration_file(file, record);
+
+  json j;
+  j["calibration_file"] = file;
+  j["doe"] = doe_dir;
+  j["points"] = json::array();
+  for (const auto& r : fit_rows) j["points"].push_back(row_json(r));
+  j["validation"] = json::array();
+  for (const auto& r : validation_rows) j["validation"].push_back(row_json(r));
+  j["window_residual_sd"] = cal.window_residual_sd;
+  j["fitted_residual_sd"] = cal.fitted_residual_sd;
+  j["silica_rolling_friction"] = cal.silica_rolling_friction;
+  j["window_offset"] = cal.window_offset;
+  j["window_scale"] = cal.window_scale;
+  j["fitted_coefficients"] = cal.fitted_coefficients;
+  j["rolling_candidates"] = json::array();
+  for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
+    j["rolling_candidates"].push_back({{"silica_rolling_friction", report.rolling_candidates[i]},
+                                       {"window_residual_sd", i < report.residual_sd.size() ? json(report.residual_sd[i]) : json(nullptr)}});
+  j["validation_rms_error_pp"] = {{"window_mapped", rms_pp(validation_rows, false)},
+                                  {"fitted", rms_pp(validation_rows, true)}};
+  j["window_seconds"] = report.window_seconds;
+  for (auto* key : {"window_residual_sd", "fitted_residual_sd"})
+    if (!std::isfinite(j[key].get<double>())) j[key] = nullptr;
+  if (opt.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  print_rows("calibration points (fitted on): porosity, full engine vs window (raw, mapped) and fitted tier", fit_rows);
+  print_rows("held-out validation points (not fitted on)", validation_rows);
+  std::printf("\nsilica rolling friction %.3f (candidates:", cal.silica_rolling_friction);
+  for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
+    std::printf(" %.3g -> sd %.4f", report.rolling_candidates[i], i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
+  std::printf(")\nwindow map: full = %.4f + %.4f x window, residual sd %.4f\n", cal.window_offset, cal.window_scale,
+              cal.window_residual_sd);
+  std::printf("fitted tier residual sd %.4f; held-out rms error: window %.2f pp, fitted %.2f pp\n",
+              cal.fitted_residual_sd, rms_pp(validation_rows, false), rms_pp(validation_rows, true));
+  std::printf("wrote %s (window runs %.1f s)\n", file.c_str(), report.window_seconds);
+  return 0;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto opt = std::make_shared<CalibrateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "fit the real-time core's calibration to full-engine runs over a design of experiments");
+  cmd->add_option("--out", opt->out_dir, "output directory: calibration.json, and doe/ when the design is run "
+                                         "(default out/calibration)");
+  cmd->add_option("--doe", opt->doe_dir,
+                  "read the design's full-engine results from the sweep.json files in DIR's subdirectories "
+                  "(validation* = held out) instead of running it");
+  cmd->add_option("--jobs", opt->jobs, "full-engine runs at once when running the design (default 2)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--seeds", opt->seeds, "seeds per design point when running the design (default 2)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--rolling", opt->rolling,
+                  "candidate silica rolling frictions for the window (default 0,0.05,0.1,0.15,0.2,0.3,0.4,0.5)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 10.0));
+  cmd->add_flag("--quick", opt->quick, "a tiny design (7 + 1 points, 1 seed, smaller job) to check the command works");
+  cmd->add_flag("--json", opt->json, "print one JSON document on stdout (progress stays on stderr)");
+  cmd->callback([opt] {
+    try {
+      set_exit_code(run_calibrate(*opt));
+    } catch (const sim::SceneError& e) {
+      report_error("calibrate", e.what());
+      set_exit_code(2);
+    } catch (const BadInput& e) {
+      report_error("calibrate", e.what());
+      set_exit_code(2);
+    } catch (const std::invalid_argument& e) {
+      report_error("calibrate", e.what());
+      set_exit_code(2);
+    } catch (const std::exception& e) {
+      report_error("calibrate", e.what());
+      set_exit_code(1);
+    }
+  });
+}
+
+}  // namespace recoat::cli
