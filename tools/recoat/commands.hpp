@@ -12,6 +12,8 @@ void add_bench_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_predict_command(CLI::App& app);
+void add_pareto_command(CLI::App& app);
 
 // A subcommand's action sets the process exit code here (0 success, 1 runtime failure,
 // 2 bad input); main() returns it.

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   recoat::cli::add_sweep_command(app);
   recoat::cli::add_effects_command(app);
   recoat::cli::add_calibrate_command(app);
+  recoat::cli::add_predict_command(app);
+  recoat::cli::add_pareto_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
