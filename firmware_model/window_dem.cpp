@@ -242,7 +242,9 @@ void WindowDem::make_floor_tile(double tile_length_m) noexcept {
     }
     tile_x_[tile_count_] = x;
     tile_y_[tile_count_] = y;
-    tile_z_[tile_count_] = r;  // resting on the platform at z = -h
+    // Resting on the platform, which lies one floor grain below the slab (as in the full
+    // engine, sim/process/recoater_layout.cpp: platform top at -h - d_floor): z relative to -h.
+    tile_z_[tile_count_] = r - d;
     tile_r_[tile_count_] = r;
     tile_material_[tile_count_] = kCeramsite;
     ++tile_count_;
@@ -638,7 +640,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     platform_z_ = -thickness_m_ - previous_thickness_m_;
   } else {
     make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
-    platform_z_ = -thickness_m_;
+    platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;
   }
   deposit_count_ = 0;
   const double t_blade = sand_.blade_thickness_mm * 1e-3;

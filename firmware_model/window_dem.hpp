@@ -7,9 +7,10 @@
 //  - the machine as in the full engine's default scene (sim/scene/default_scene.toml): a blade
 //    of thickness t whose lower edge is at z = 0, the hopper's front wall a slot width ahead of
 //    the blade's front face from the slot height up, both oscillating along y at the commanded
-//    vibration; the platform at z = -h; sand fed into the slot from above where it has room;
-//  - what the layer is spread on: a monolayer of fixed grains on the platform (the rough floor
-//    of sim/process/rough_floor.hpp), or the layer this core laid before, dropped by h;
+//    vibration; sand fed into the slot from above where it has room;
+//  - what the layer is spread on: a monolayer of fixed grains whose tops are at z = -h, on the
+//    platform one grain diameter lower (the rough floor of sim/process/rough_floor.hpp, placed
+//    as the full engine places it), or the layer this core laid before, dropped by h;
 //  - spheres only: the silica clumps' shape is stood in for by a rolling friction (calibrated);
 //  - Hertz-Mindlin contacts and the constant-directional-torque rolling friction on the same
 //    contact-law headers as the full engine (firmware_model/contact/), with the Young's modulus

@@ -36,7 +36,7 @@ struct ParetoPoint {
   double porosity = 0;
   double error_pp = 0;
   bool on_front = false;
-  std::string note;
+  double grid_residual_pp = -1;  // the setting's residual sd over the calibration points (< 0: none)
 };
 
 struct WindowVariant {
@@ -154,9 +154,9 @@ void add_pareto_command(CLI::App& app) {
       for (const auto& p : record.points)
         if (!p.validation) fit_points.push_back(p.point);
       std::vector<ParetoPoint> pts;
-      auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, std::string note = "") {
+      auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, double grid_pp = -1) {
         pts.push_back({std::move(setting), std::move(tier), wall_s, porosity, 100.0 * (porosity - ref_porosity), false,
-                       std::move(note)});
+                       grid_pp});
         const auto& p = pts.back();
         info << "  " << p.setting << ": porosity " << p.porosity << ", error " << p.error_pp << " pp, " << p.wall_s
              << " s\n";
@@ -169,7 +169,7 @@ void add_pareto_command(CLI::App& app) {
         firmware::Prediction p;
         for (int k = 0; k < 1000; ++k) p = rt.predict_fitted(ref);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 1000;
-        add("fitted tier", "fitted", s, p.porosity);
+        add("fitted tier", "fitted", s, p.porosity, 100.0 * record.calibration.fitted_residual_sd);
       }
       // The window settings, each with its own map fitted on the calibration points.
       for (const WindowVariant& v : window_variants(opt->quick)) {
@@ -183,7 +183,7 @@ void add_pareto_command(CLI::App& app) {
         const firmware::Prediction p = rt.predict(ref, 1e9);
         if (p.fidelity != firmware::Fidelity::window_dem)
           throw std::runtime_error(v.name + ": " + p.message.data());
-        add(v.name, "window_dem", p.compute_s, p.porosity);
+        add(v.name, "window_dem", p.compute_s, p.porosity, 100.0 * cal.window_residual_sd);
       }
       // The full engine itself at its default and a coarse step, one seed each.
       if (!opt->quick) {
@@ -209,7 +209,9 @@ void add_pareto_command(CLI::App& app) {
       j["points"] = nlohmann::json::array();
       for (const auto& p : pts)
         j["points"].push_back({{"setting", p.setting}, {"tier", p.tier}, {"wall_s", p.wall_s},
-                               {"porosity", p.porosity}, {"porosity_error_pp", p.error_pp}, {"on_front", p.on_front}});
+                               {"porosity", p.porosity}, {"porosity_error_pp", p.error_pp}, {"on_front", p.on_front},
+                               {"calibration_residual_sd_pp",
+                                p.grid_residual_pp >= 0 ? nlohmann::json(p.grid_residual_pp) : nlohmann::json(nullptr)}});
       std::ofstream(opt->out + "/pareto.json") << j.dump(2) << "\n";
 
       // The chart: |error| against wall time, log axes; the front joined.
@@ -233,10 +235,13 @@ void add_pareto_command(CLI::App& app) {
       if (opt->json) {
         std::cout << j.dump(2) << "\n";
       } else {
-        std::printf("%-58s %10s %9s %9s %s\n", "setting", "wall_s", "porosity", "error_pp", "front");
-        for (const auto& p : pts)
-          std::printf("%-58s %10.4g %9.4f %+9.2f %s\n", p.setting.c_str(), p.wall_s, p.porosity, p.error_pp,
+        std::printf("%-58s %10s %9s %9s %8s %s\n", "setting", "wall_s", "porosity", "error_pp", "grid_pp", "front");
+        for (const auto& p : pts) {
+          char grid[16] = "-";
+          if (p.grid_residual_pp >= 0) std::snprintf(grid, sizeof grid, "%.2f", p.grid_residual_pp);
+          std::printf("%-58s %10.4g %9.4f %+9.2f %8s %s\n", p.setting.c_str(), p.wall_s, p.porosity, p.error_pp, grid,
                       p.on_front ? "*" : "");
+        }
         std::printf("reference %.4f +- %.4f (%d seeds); wrote %s/pareto.json and pareto.svg\n", ref_porosity,
                     reference.value("porosity_sd", 0.0), seeds, opt->out.c_str());
       }
