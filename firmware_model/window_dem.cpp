@@ -105,6 +105,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     throw std::invalid_argument("window settings: step_fraction = " + std::to_string(s.step_fraction) +
                                 " is above 0.5 of the Rayleigh time (unstable)");
   const double d_max_mm = sand.max_diameter_mm * s.particle_scale;
+  d_max_m_ = d_max_mm * 1e-3;
   // A sphere must not touch two images of another across the periodic width.
   if (s.width_mm < 2.2 * d_max_mm)
     throw std::invalid_argument("window settings: width_mm = " + std::to_string(s.width_mm) +
@@ -533,8 +534,9 @@ void WindowDem::retire(double y_back, bool measuring) noexcept {
         if (b < bins_in_segment_) {
           bin_volume_m3_[std::size_t(bin_base_ + b)] +=
               sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0);
-          // The next layer's substrate: what reaches into this layer's slab.
-          if (record_deposit_ && z_[i] + radius_[i] > -thickness_m_ && deposit_count_ < settings_.capacity / 4) {
+          // The next layer's substrate: what reaches into this layer's slab or lies within a
+          // grain of its bottom (so an empty layer still leaves the layer below it).
+          if (record_deposit_ && z_[i] + radius_[i] > -thickness_m_ - d_max_m_ && deposit_count_ < settings_.capacity / 4) {
             const int k = deposit_count_++;
             deposit_x_[k] = x_[i];
             deposit_y_[k] = y_[i] - measure_y0_;
@@ -635,9 +637,9 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       tile_r_[k] = deposit_r_[k]; tile_material_[k] = deposit_material_[k];
     }
     tile_length_m_ = deposit_length_m_;
-    // The previous slab, dropped by h, now spans -h - h_prev .. -h; what lay below it is
-    // stood in for by the platform at its bottom.
-    platform_z_ = -thickness_m_ - previous_thickness_m_;
+    // The previous slab, dropped by h, now spans -h - h_prev .. -h; what lay below it (kept
+    // down to a grain below the slab) is stood in for by the platform under that.
+    platform_z_ = -thickness_m_ - previous_thickness_m_ - d_max_m_;
   } else {
     make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
     platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;

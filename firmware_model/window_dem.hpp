@@ -147,6 +147,7 @@ class WindowDem {
   WindowSettings settings_;
   contact::PairLaw<double> grain_law_{}, steel_law_{};
   double dt_ = 0;
+  double d_max_m_ = 0;  // largest scaled grain diameter
   // Spheres, structure of arrays, `capacity` each; index order is insertion order.
   std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;
   std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;

@@ -30,9 +30,7 @@ using namespace recoat::firmware;
 
 TEST_CASE("Predictions allocate nothing on the heap", "[firmware][allocation]") {
   WindowSettings s;
-  s.warmup_mm = 0.5;
-  s.measure_mm = 1.0;
-  s.prefeed_s = 0.002;
+  s.measure_mm = 1.0;  // the default prefeed and warm-up (the pile must reach the gap), 2 bins
   Calibration cal;
   cal.valid = true;  // a fitted tier too, so the short-deadline path runs
   cal.fitted_coefficients = {0.7, 0.01, 0.0, 0.0, 0.0, 0.0};

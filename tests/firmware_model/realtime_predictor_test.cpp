@@ -11,9 +11,7 @@ using namespace recoat::firmware;
 namespace {
 WindowSettings quick_settings() {
   WindowSettings s;
-  s.warmup_mm = 0.5;
-  s.measure_mm = 1.0;
-  s.prefeed_s = 0.002;
+  s.measure_mm = 1.0;  // the default prefeed and warm-up (the pile must reach the gap), 2 bins
   return s;
 }
 Calibration simple_calibration() {

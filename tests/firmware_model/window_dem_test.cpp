@@ -5,8 +5,9 @@
 //  - A capacity too small for the window is an error value, not a crash or an exception.
 //  - Bad commands (NaN speed) are refused with a value.
 //  - Hard cases (the engine issue's: the fastest pass, strong vibration, the thinnest and the
-//    thickest layer) stay finite, with porosity in (0, 1): a failing run would diverge
-//    (engine_failed) or leave the slab empty or overfull.
+//    thickest layer) stay finite, with porosity in (0, 1]: a failing run would diverge
+//    (engine_failed) or overfill the slab. (At 1000 mm/s the pile cannot follow the blade and
+//    the layer may come out empty, porosity 1: that is the physics, not a failure.)
 //  - The deadline: a run given no time stops at once and says so.
 #include "firmware_model/window_dem.hpp"
 
@@ -23,9 +24,7 @@ namespace {
 // A short window so that each run takes a fraction of a second.
 WindowSettings quick_settings() {
   WindowSettings s;
-  s.warmup_mm = 0.5;
-  s.measure_mm = 1.0;
-  s.prefeed_s = 0.002;
+  s.measure_mm = 1.0;  // the default prefeed and warm-up (the pile must reach the gap), 2 bins
   return s;
 }
 
@@ -107,7 +106,7 @@ TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
     REQUIRE(r.error == PredictError::none);
     REQUIRE(r.bins > 0);
     REQUIRE(r.porosity > 0.0);
-    REQUIRE(r.porosity < 1.0);
+    REQUIRE(r.porosity <= 1.0);
   }
 }
 
