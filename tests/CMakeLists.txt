@@ -35,3 +35,9 @@ endif()
 add_test(NAME tools.sweep_under_mpirun_matches_child_processes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_mpi_test.sh $<TARGET_FILE:recoat> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(tools.sweep_under_mpirun_matches_child_processes PROPERTIES TIMEOUT 300 LABELS "mpi")
+
+# `recoat predict` keeps its JSON keys, refuses bad input with status 2, steps down to the
+# fitted tier for a short deadline and is deterministic (tests/tools/predict_cli_test.sh).
+add_test(NAME tools.predict_command_keeps_its_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/predict_cli_test.sh $<TARGET_FILE:recoat>)
+set_tests_properties(tools.predict_command_keeps_its_contract PROPERTIES TIMEOUT 300)

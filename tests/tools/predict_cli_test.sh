@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# `recoat predict` keeps its command-line contract (docs/cli.md): --json prints the keys outside
+# checks read (porosity, porosity_sd, fidelity, compute_s, deadline_met); a NaN speed and an
+# unparsable --mix exit with status 2 and say which option was wrong; a deadline too short for
+# the window DEM gives the fitted tier with deadline_met true; the window DEM answers the same
+# commands with the same porosity twice (determinism through the whole command).
+# Usage: predict_cli_test.sh RECOAT
+set -euo pipefail
+recoat=$1
+
+out=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --json)
+for key in porosity porosity_sd fidelity compute_s deadline_met; do
+  grep -q "\"$key\"" <<<"$out" || { echo "missing key $key in: $out"; exit 1; }
+done
+grep -q '"fidelity": "window_dem"' <<<"$out" || { echo "expected the window DEM: $out"; exit 1; }
+p1=$(grep '"porosity":' <<<"$out")
+p2=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --json | grep '"porosity":')
+[ "$p1" = "$p2" ] || { echo "not deterministic: $p1 vs $p2"; exit 1; }
+
+short=$("$recoat" predict --speed 160 --deadline 0.0001 --json)
+grep -q '"fidelity": "fitted"' <<<"$short" || { echo "expected the fitted tier: $short"; exit 1; }
+grep -q '"deadline_met": true' <<<"$short" || { echo "deadline not met: $short"; exit 1; }
+
+set +e
+err=$("$recoat" predict --speed nan 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "NaN speed: exit $rc, expected 2"; exit 1; }
+grep -q "speed_mm_s = nan is not finite" <<<"$err" || { echo "NaN speed: message was: $err"; exit 1; }
+set +e
+err=$("$recoat" predict --mix 3-7 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "bad mix: exit $rc, expected 2"; exit 1; }
+grep -q -- "--mix 3-7" <<<"$err" || { echo "bad mix: message was: $err"; exit 1; }
+echo "ok"
