@@ -22,6 +22,7 @@ find_package(OpenMP REQUIRED)  # threads over bodies and contact rows (libgomp, 
 find_package(MPI REQUIRED COMPONENTS CXX)  # `recoat sweep` under mpirun/srun (OpenMPI); only the recoat tool and its tests link it
 
 add_subdirectory(firmware_model)
+add_subdirectory(msgs)
 add_subdirectory(sim)
 add_subdirectory(tools)
 

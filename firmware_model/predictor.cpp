@@ -7,11 +7,15 @@
 namespace recoat::firmware {
 namespace {
 
-// Writes "<where>value = <v> <why>" into message; always returns false.
+// Writes "<where>value = <v> <why>" into message; always returns false. A message longer than
+// the 95 characters the fixed buffer holds is cut, by design (GCC's truncation warning is off here).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-truncation"
 bool reject(std::array<char, 96>& message, const char* where, const char* key, double v, const char* why) {
   std::snprintf(message.data(), message.size(), "%s%s = %g %s", where, key, v, why);
   return false;
 }
+#pragma GCC diagnostic pop
 
 bool in_range(std::array<char, 96>& message, const char* where, const char* key, double v, double lo,
               double hi) {

@@ -20,6 +20,7 @@ function(recoat_module_tests module)
 endfunction()
 
 recoat_module_tests(firmware_model recoat_firmware_model)
+recoat_module_tests(msgs recoat_msgs)
 recoat_module_tests(sim recoat_sim nlohmann_json::nlohmann_json)
 recoat_module_tests(tools recoat_sim nlohmann_json::nlohmann_json)
 # The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there).
