@@ -25,5 +25,6 @@ add_custom_target(recoat_msgs_generate DEPENDS ${recoat_msgs_headers})
 
 add_library(recoat_msgs INTERFACE)
 add_dependencies(recoat_msgs recoat_msgs_generate)
-target_include_directories(recoat_msgs INTERFACE ${recoat_msgs_cpp_dir})
+# SYSTEM: the generated code is lcm-gen's, not ours to warn about.
+target_include_directories(recoat_msgs SYSTEM INTERFACE ${recoat_msgs_cpp_dir})
 target_link_libraries(recoat_msgs INTERFACE PkgConfig::LCM)

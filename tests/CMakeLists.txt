@@ -21,6 +21,9 @@ endfunction()
 
 recoat_module_tests(firmware_model recoat_firmware_model)
 recoat_module_tests(msgs recoat_msgs)
+# lcm-gen's decode() reads its fingerprint through a helper GCC cannot see into once inlined
+# ("msg_hash may be used uninitialized"): a false positive in generated code.
+target_compile_options(tests_msgs PRIVATE -Wno-maybe-uninitialized)
 recoat_module_tests(sim recoat_sim nlohmann_json::nlohmann_json)
 recoat_module_tests(tools recoat_sim nlohmann_json::nlohmann_json)
 # The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there).
