@@ -3,6 +3,7 @@
 # standard library only (../shared/design/ARCHITECTURE.md).
 add_library(recoat_firmware_model STATIC
   predictor.cpp
+  calibration.cpp
   window_dem.cpp
   realtime_predictor.cpp
   calibration_fit.cpp)

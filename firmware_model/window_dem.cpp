@@ -154,8 +154,8 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   ahead_m_ = (sand.slot_width_mm + 2.5) * 1e-3;
   cells_y_ = int(std::ceil((behind_m_ + ahead_m_) / cell_m_)) + 1;
   bottom_m_ = -2.2e-3 - 2 * cell_m_;  // below two 1 mm layers
-  top_m_ = (sand.slot_height_mm + s.feed_height_mm) * 1e-3 + 3 * cell_m_;
-  cells_z_ = int(std::ceil((top_m_ - bottom_m_) / cell_m_)) + 1;
+  const double top_m = (sand.slot_height_mm + s.feed_height_mm) * 1e-3 + 3 * cell_m_;
+  cells_z_ = int(std::ceil((top_m - bottom_m_) / cell_m_)) + 1;
   cell_head_.assign(std::size_t(cells_x_) * cells_y_ * cells_z_, -1);
   pair_i_.assign(n * 10, 0);
   pair_j_.assign(n * 10, 0);
@@ -520,9 +520,16 @@ void WindowDem::integrate(double dt) noexcept {
 // Grains far enough behind the blade stop moving (frozen); further back they are measured
 // (their volume in the layer's slab goes to the bin of their centre) and dropped. The survivors
 // keep their order, and the contact springs are renumbered with them.
-void WindowDem::retire(double y_back, bool measuring) noexcept {
-  const double freeze_y = y_back - settings_.active_behind_mm * 1e-3;
-  const double drop_y = freeze_y - settings_.frozen_behind_mm * 1e-3;
+double WindowDem::freeze_line_y() const noexcept {
+  const double y_back = cruise_y_ - sand_.blade_thickness_mm * 1e-3;  // the blade's back face
+  return y_back - settings_.active_behind_mm * 1e-3;
+}
+
+double WindowDem::drop_line_y() const noexcept { return freeze_line_y() - settings_.frozen_behind_mm * 1e-3; }
+
+void WindowDem::retire(bool measuring) noexcept {
+  const double freeze_y = freeze_line_y();
+  const double drop_y = drop_line_y();
   const double bin_m = settings_.bin_mm * 1e-3;
   int kept = 0;
   for (int i = 0; i < count_; ++i) {
@@ -644,8 +651,10 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
     platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;
   }
+  // The old deposit is now this layer's tile; this layer's own is recorded as it is measured,
+  // and becomes the next layer's substrate only if its last segment was measured in full.
   deposit_count_ = 0;
-  const double t_blade = sand_.blade_thickness_mm * 1e-3;
+  have_previous_deposit_ = false;
   Recoater rc{0, 0};
   sort_tile();
   grid_y0_ = -behind_m_;
@@ -669,7 +678,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // that the feed, the freezing and the measuring keep pace with the blade (it moves about
     // 0.4 um per step at 160 mm/s; 32 steps are 13 um, a tenth of a grain).
     if (!list_valid_ || max_move2_ > 0.25 * skin_m_ * skin_m_ || steps - built_at_ >= kRebuildSteps) {
-      retire(cruise_y_ - t_blade, measuring);
+      retire(measuring);
       place_substrate(rc.y_front + ahead_m_);
       build_grid(rc.y_front);
       feed(rc.y_front, rc.vy);
@@ -711,7 +720,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     }
     if (stopped || overflow_ || diverged_) break;
     // Measure: bins begin where grains are dropped at the moment the measuring starts.
-    measure_y0_ = cruise_y_ - t_blade - (settings_.active_behind_mm + settings_.frozen_behind_mm) * 1e-3;
+    measure_y0_ = drop_line_y();
     bin_base_ = s * bins_per_segment;
     bins_in_segment_ = bins_per_segment;
     record_deposit_ = (s == c.segment_count - 1);
@@ -720,10 +729,9 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       if (out_of_time()) { stopped = true; break; }
       one_step(v, f, a, true);
     }
-    retire(cruise_y_ - t_blade, true);
+    retire(true);
     // Bins fully passed by the drop line are complete.
-    const double drop_y = cruise_y_ - t_blade - (settings_.active_behind_mm + settings_.frozen_behind_mm) * 1e-3;
-    const int complete = std::clamp(int((drop_y - measure_y0_) / bin_m + 1e-9), 0, bins_per_segment);
+    const int complete = std::clamp(int((drop_line_y() - measure_y0_) / bin_m + 1e-9), 0, bins_per_segment);
     bins_in_segment_ = 0;
     if (complete == 0) break;
     const double bin_volume = bin_m * width_m_ * thickness_m_;
@@ -747,8 +755,6 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       deposit_length_m_ = complete * bin_m;
       previous_thickness_m_ = thickness_m_;
       have_previous_deposit_ = true;
-    } else {
-      have_previous_deposit_ = false;
     }
   }
   r.steps = steps;

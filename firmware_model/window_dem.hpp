@@ -91,7 +91,7 @@ struct WindowResult {
   std::array<double, kMaxSegments> segment_porosity{};
   std::array<int, kMaxSegments> segment_bins{};
   std::uint64_t steps = 0;
-  std::uint64_t particle_steps = 0;  // mobile spheres x steps
+  std::uint64_t particle_steps = 0;  // spheres in the window (mobile, frozen, substrate) x steps
   int peak_spheres = 0;
   int lost_ahead = 0;             // grains pushed out of the window's front (should be 0)
   double time_step_s = 0;
@@ -141,7 +141,11 @@ class WindowDem {
   double* pair_spring(int i, int j) noexcept;
   void compute_forces(const Recoater& recoater, double dt) noexcept;
   void integrate(double dt) noexcept;
-  void retire(double y_back, bool measuring) noexcept;
+  // Grains behind the freeze line stop moving; behind the drop line they are measured and
+  // dropped. Both lines move with the blade's cruise position (not its vibration).
+  double freeze_line_y() const noexcept;
+  double drop_line_y() const noexcept;
+  void retire(bool measuring) noexcept;
 
   SandAndMachine sand_;
   WindowSettings settings_;
@@ -165,7 +169,7 @@ class WindowDem {
   std::vector<int> cell_head_, next_in_cell_, cell_of_;
   int cells_x_ = 0, cells_y_ = 0, cells_z_ = 0;
   double cell_m_ = 0, cell_x_m_ = 0, width_m_ = 0, grid_y0_ = 0;
-  double behind_m_ = 0, ahead_m_ = 0, bottom_m_ = 0, top_m_ = 0;
+  double behind_m_ = 0, ahead_m_ = 0, bottom_m_ = 0;
   // Pairs within the Verlet distance at the last list build, i < j.
   std::vector<int> pair_i_, pair_j_;
   int pairs_ = 0;

@@ -20,6 +20,8 @@ function(recoat_module_tests module)
 endfunction()
 
 recoat_module_tests(firmware_model recoat_firmware_model)
+# allocation_test.cpp counts heap allocations with the project's counting operator new.
+target_sources(tests_firmware_model PRIVATE $<TARGET_OBJECTS:recoat_allocation_counter>)
 recoat_module_tests(msgs recoat_msgs)
 # lcm-gen's decode() reads its fingerprint through a helper GCC cannot see into once inlined
 # ("msg_hash may be used uninitialized"): a false positive in generated code.

@@ -1,6 +1,10 @@
 # The `recoat` command line: one binary, a file per subcommand under tools/recoat/.
 file(GLOB recoat_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recoat/*.cpp)
-add_executable(recoat ${recoat_cli_sources})
+# The counting operator new (tools/allocation_counter/): in `recoat` for its benchmark and in the
+# firmware tests, one copy of the code.
+add_library(recoat_allocation_counter OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/allocation_counter/allocation_counter.cpp)
+target_include_directories(recoat_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(recoat ${recoat_cli_sources} $<TARGET_OBJECTS:recoat_allocation_counter>)
 target_link_libraries(recoat PRIVATE recoat_sim nlohmann_json::nlohmann_json CLI11::CLI11
                       MPI::MPI_CXX)  # sweep_mpi.cpp: `recoat sweep` under mpirun; sim stays free of MPI
 # The shipped calibration (tools/recoat/data/calibration.json) is read from the source tree.

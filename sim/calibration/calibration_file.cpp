@@ -39,22 +39,6 @@ std::string now_utc() {
   return buf;
 }
 
-json commands_json(const firmware::LayerCommands& c) {
-  json segments = json::array();
-  for (int i = 0; i < c.segment_count && i < firmware::kMaxSegments; ++i) {
-    const auto& s = c.segments[std::size_t(i)];
-    segments.push_back({{"length_mm", number(s.length_mm)},
-                        {"speed_mm_s", number(s.speed_mm_s)},
-                        {"frequency_Hz", number(s.frequency_Hz)},
-                        {"amplitude_mm", number(s.amplitude_mm)}});
-  }
-  return {{"layer", c.layer},
-          {"thickness_mm", number(c.thickness_mm)},
-          {"silica_mass_fraction", number(c.silica_mass_fraction)},
-          {"substrate", c.substrate == firmware::Substrate::previous_layer ? "previous_layer" : "rough_floor"},
-          {"segments", segments}};
-}
-
 json settings_json(const firmware::WindowSettings& s) {
   return {{"width_mm", s.width_mm},
           {"feed_height_mm", s.feed_height_mm},
@@ -175,7 +159,21 @@ struct Reader {
 
 }  // namespace
 
-std::string commands_json_text(const firmware::LayerCommands& commands) { return commands_json(commands).dump(); }
+json commands_json(const firmware::LayerCommands& c) {
+  json segments = json::array();
+  for (int i = 0; i < c.segment_count && i < firmware::kMaxSegments; ++i) {
+    const auto& s = c.segments[std::size_t(i)];
+    segments.push_back({{"length_mm", number(s.length_mm)},
+                        {"speed_mm_s", number(s.speed_mm_s)},
+                        {"frequency_Hz", number(s.frequency_Hz)},
+                        {"amplitude_mm", number(s.amplitude_mm)}});
+  }
+  return {{"layer", c.layer},
+          {"thickness_mm", number(c.thickness_mm)},
+          {"silica_mass_fraction", number(c.silica_mass_fraction)},
+          {"substrate", c.substrate == firmware::Substrate::previous_layer ? "previous_layer" : "rough_floor"},
+          {"segments", segments}};
+}
 
 void write_calibration_file(const std::string& path, const CalibrationRecord& record) {
   const firmware::Calibration& c = record.calibration;

@@ -21,6 +21,8 @@
 #include "firmware_model/calibration_fit.hpp"
 #include "firmware_model/window_dem.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <vector>
 
@@ -51,9 +53,10 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
 // other than expected_settings.hash() (both hashes named).
 CalibrationRecord read_calibration_file(const std::string& path, const firmware::WindowSettings& expected_settings);
 
-// The commands of a layer as the JSON object the file and `recoat calibrate --json` use:
-// layer, thickness_mm, silica_mass_fraction, substrate ("rough_floor" / "previous_layer"),
-// segments (array of length_mm, speed_mm_s, frequency_Hz, amplitude_mm).
-std::string commands_json_text(const firmware::LayerCommands& commands);
+// The commands of a layer as the JSON object the file and the commands' --json use (`recoat
+// calibrate`, `predict`, `pareto`): layer, thickness_mm, silica_mass_fraction, substrate
+// ("rough_floor" / "previous_layer"), segments (array of length_mm, speed_mm_s, frequency_Hz,
+// amplitude_mm). Non-finite numbers are null.
+nlohmann::json commands_json(const firmware::LayerCommands& commands);
 
 }  // namespace recoat::sim

@@ -10,7 +10,7 @@
 // its cost does not grow with the pass length; the margin does.
 #include "tools/recoat/bench_realtime.hpp"
 
-#include "tools/recoat/allocation_counter.hpp"
+#include "tools/allocation_counter/allocation_counter.hpp"
 #include "tools/recoat/realtime_common.hpp"
 
 #include "firmware_model/realtime_predictor.hpp"
@@ -59,9 +59,9 @@ nlohmann::json realtime_bench(int layers, bool quiet) {
     const double speed = 120 + 20 * (k % 5);
     const bool vib = (k / 7) % 2 == 0;
     c.segments[0] = {180.0, speed, vib ? 100.0 : 0.0, vib ? 0.05 : 0.0};
-    start_counting_allocations();
+    tools::start_counting_allocations();
     p = predictor.predict(c, never);
-    allocations += stop_counting_allocations();
+    allocations += tools::stop_counting_allocations();
     latency.push_back(p.compute_s);
     if (p.fidelity == firmware::Fidelity::window_dem) ++window_layers;
     if (!quiet && (k % 10 == 9 || k + 1 == layers))
@@ -77,9 +77,9 @@ nlohmann::json realtime_bench(int layers, bool quiet) {
       predictor.reset_job();
       firmware::LayerCommands c;
       c.segments[0] = {180.0, speed, 100.0, 0.05};
-      start_counting_allocations();
+      tools::start_counting_allocations();
       p = predictor.predict(c, never);
-      allocations += stop_counting_allocations();
+      allocations += tools::stop_counting_allocations();
       slowest = std::max(slowest, p.compute_s);
     }
     const double full = (1800.0 / speed) / slowest, bench = (180.0 / speed) / slowest;

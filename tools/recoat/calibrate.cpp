@@ -235,7 +235,7 @@ json row_json(const Row& r) {
   const auto& pt = r.doe->point;
   return {{"sweep", r.doe->sweep},
           {"label", r.doe->label},
-          {"commands", json::parse(sim::commands_json_text(pt.commands))},
+          {"commands", sim::commands_json(pt.commands)},
           {"full_engine_porosity", pt.porosity},
           {"porosity_sd", pt.porosity_sd},
           {"seeds", pt.seeds},

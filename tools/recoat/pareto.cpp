@@ -204,7 +204,7 @@ void add_pareto_command(CLI::App& app) {
 
       nlohmann::json j;
       j["reference"] = reference;
-      j["reference"]["commands"] = commands_json(ref);
+      j["reference"]["commands"] = sim::commands_json(ref);
       j["calibration_file"] = cal_path;
       j["points"] = nlohmann::json::array();
       for (const auto& p : pts)
@@ -219,8 +219,10 @@ void add_pareto_command(CLI::App& app) {
       chart.title = "What accuracy costs: porosity error against wall time (reference point)";
       chart.x = {"wall time per layer, s", true};
       chart.y = {"|porosity error|, percentage points", true};
-      sim::ChartSeries front{"Pareto front", {}, true};
-      sim::ChartSeries others{"other settings", {}, false};
+      sim::ChartSeries front, others;
+      front.label = "Pareto front";
+      others.label = "other settings";
+      others.line = false;
       others.hollow_marker = true;
       std::vector<ParetoPoint> sorted = pts;
       std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.wall_s < b.wall_s; });

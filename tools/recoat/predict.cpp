@@ -6,6 +6,7 @@
 #include "tools/recoat/realtime_common.hpp"
 
 #include "firmware_model/realtime_predictor.hpp"
+#include "sim/calibration/calibration_file.hpp"
 #include "sim/process/full_engine_predictor.hpp"
 
 #include <cstdio>
@@ -75,7 +76,7 @@ void add_predict_command(CLI::App& app) {
       }
       j.update(prediction_json(p));
       j["model"] = opt->model;
-      j["commands"] = commands_json(c);
+      j["commands"] = sim::commands_json(c);
       if (opt->json) {
         std::cout << j.dump(2) << "\n";
       } else if (p.fidelity == firmware::Fidelity::none) {

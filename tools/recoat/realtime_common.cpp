@@ -89,17 +89,4 @@ nlohmann::json prediction_json(const firmware::Prediction& p) {
           {"message", std::string(p.message.data())}};
 }
 
-nlohmann::json commands_json(const firmware::LayerCommands& c) {
-  nlohmann::json segs = nlohmann::json::array();
-  for (int i = 0; i < c.segment_count; ++i)
-    segs.push_back({{"length_mm", c.segments[i].length_mm},
-                    {"speed_mm_s", c.segments[i].speed_mm_s},
-                    {"frequency_Hz", c.segments[i].frequency_Hz},
-                    {"amplitude_mm", c.segments[i].amplitude_mm}});
-  return {{"thickness_mm", c.thickness_mm},
-          {"silica_mass_fraction", c.silica_mass_fraction},
-          {"substrate", c.substrate == firmware::Substrate::rough_floor ? "rough_floor" : "previous_layer"},
-          {"segments", segs}};
-}
-
 }  // namespace recoat::cli

@@ -1,5 +1,6 @@
 // What `recoat predict`, `recoat pareto` and `recoat bench` share about the real-time model:
-// the layer's commands from the command line, the shipped calibration, a prediction as JSON.
+// the layer's commands from the command line, the shipped calibration, a prediction as JSON
+// (the commands as JSON: sim::commands_json, sim/calibration/calibration_file.hpp).
 #pragma once
 
 #include "firmware_model/calibration.hpp"
@@ -40,6 +41,5 @@ firmware::LayerCommands layer_commands(const CommandOptions& o);
 firmware::Calibration load_calibration(const std::string& path, const firmware::WindowSettings& settings);
 
 nlohmann::json prediction_json(const firmware::Prediction& p);
-nlohmann::json commands_json(const firmware::LayerCommands& c);
 
 }  // namespace recoat::cli

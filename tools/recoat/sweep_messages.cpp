@@ -1,4 +1,5 @@
 #include "tools/recoat/sweep_messages.hpp"
+#include "tools/recoat/json_fields.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,16 +19,6 @@ nlohmann::json parse_message(const std::string& text, const std::string& where) 
   }
   if (!j.is_object()) throw std::invalid_argument(where + ": not a JSON object");
   return j;
-}
-
-template <class T>
-T get_at(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw std::invalid_argument(where + ": missing key '" + key + "'");
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(where + ": '" + key + "': " + e.what());
-  }
 }
 
 void check_version(const nlohmann::json& j, const std::string& where) {

@@ -1,4 +1,5 @@
 #include "tools/recoat/sweep_results.hpp"
+#include "tools/recoat/json_fields.hpp"
 
 #include "sim/output/csv.hpp"
 #include "sim/output/output_file.hpp"
@@ -12,26 +13,6 @@ namespace recoat::cli {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// A number that JSON may have written as null (non-finite) reads back as NaN.
-double number_at(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw std::invalid_argument(where + ": missing key '" + key + "'");
-  const auto& v = j.at(key);
-  if (v.is_null()) return kNaN;
-  if (!v.is_number()) throw std::invalid_argument(where + ": '" + key + "' is not a number");
-  return v.get<double>();
-}
-
-template <class T>
-T get_at(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw std::invalid_argument(where + ": missing key '" + key + "'");
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(where + ": '" + key + "': " + e.what());
-  }
-}
-
 
 double layer_quantity(const sim::LayerMetrics& m, std::size_t q) {
   switch (q) {

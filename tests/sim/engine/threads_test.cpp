@@ -46,6 +46,18 @@ long first_difference(const ParticleStore& a, const ParticleStore& b) {
   return -1;
 }
 
+EngineSettings with_threads(int threads) {
+  EngineSettings settings;
+  settings.threads = threads;
+  return settings;
+}
+
+RollingSettings rolling_model(RollingModel model) {
+  RollingSettings rolling;
+  rolling.model = model;
+  return rolling;
+}
+
 Engine spheres_between_walls(int threads) {
   SmallWorldSpec spec;
   spec.gravity_m_s2 = Vec3(0, 0, -9.81);
@@ -67,11 +79,7 @@ Engine spheres_between_walls(int threads) {
     add_sphere(w, 75e-6, x + 10e-6 * Vec3(u(rng), u(rng), u(rng)),
                Vec3(0.05 * u(rng), 0.05 * u(rng), -0.1 - 0.05 * layer));
   }
-  EngineSettings settings;
-  settings.threads = threads;
-  RollingSettings rolling;
-  rolling.model = RollingModel::constant_torque;
-  return make_engine(std::move(w), settings, rolling);
+  return make_engine(std::move(w), with_threads(threads), rolling_model(RollingModel::constant_torque));
 }
 
 Engine clumps_in_periodic_box(int threads) {
@@ -102,11 +110,7 @@ Engine clumps_in_periodic_box(int threads) {
     nb.velocity_m_s = Vec3(0.05 * u(rng), 0.05 * u(rng), -0.1 - 0.06 * layer);
     w.particles.add_body(w.shapes[0], spec.density_kg_m3, nb);
   }
-  EngineSettings settings;
-  settings.threads = threads;
-  RollingSettings rolling;
-  rolling.model = RollingModel::elastic_plastic;
-  return make_engine(std::move(w), settings, rolling);
+  return make_engine(std::move(w), with_threads(threads), rolling_model(RollingModel::elastic_plastic));
 }
 
 Engine cohesive_spheres(int threads) {
@@ -128,13 +132,10 @@ Engine cohesive_spheres(int threads) {
     add_sphere(w, r, x + 5e-6 * Vec3(u(rng), u(rng), u(rng)),
                Vec3(0.03 * u(rng), 0.03 * u(rng), -0.05 - 0.03 * layer));
   }
-  EngineSettings settings;
-  settings.threads = threads;
-  RollingSettings rolling;
-  rolling.model = RollingModel::constant_torque;
+  const RollingSettings rolling = rolling_model(RollingModel::constant_torque);
   const double E_eff = spec.youngs_modulus_Pa / (2 * (1 - spec.poisson_ratio * spec.poisson_ratio));
   const double reach = -recoat::contact::jkr_scales(work, E_eff, r).break_overlap_m();
-  Engine e(std::move(w), settings);
+  Engine e(std::move(w), with_threads(threads));
   e.add_effect(std::make_unique<GravityEffect>());
   e.add_effect(make_pair_contact_effect(rolling, /*periodic=*/true, /*cohesion=*/true));
   e.add_effect(make_wall_contact_effect(rolling, /*cohesion=*/true, reach));

@@ -1,6 +1,6 @@
 // The counting global operator new (allocation_counter.hpp). Off, it costs one relaxed atomic
 // load per allocation.
-#include "tools/recoat/allocation_counter.hpp"
+#include "tools/allocation_counter/allocation_counter.hpp"
 
 #include <atomic>
 #include <cstdlib>
@@ -22,7 +22,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
-namespace recoat::cli {
+namespace recoat::tools {
 
 void start_counting_allocations() {
   g_allocations = 0;
@@ -34,4 +34,4 @@ long stop_counting_allocations() {
   return g_allocations.load();
 }
 
-}  // namespace recoat::cli
+}  // namespace recoat::tools
