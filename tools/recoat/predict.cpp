@@ -23,6 +23,7 @@ void add_predict_command(CLI::App& app) {
     bool no_calibration = false;
     double deadline_s = 1.0;
     int seeds = 1;
+    std::vector<std::string> window;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -33,11 +34,17 @@ void add_predict_command(CLI::App& app) {
   cmd->add_flag("--no-calibration", opt->no_calibration, "the window DEM's raw porosity, no fitted tier");
   cmd->add_option("--deadline", opt->deadline_s, "seconds the prediction may take (default 1)");
   cmd->add_option("--seeds", opt->seeds, "--model full: runs averaged (default 1)");
+  cmd->add_option("--window", opt->window,
+                  "a window DEM setting, KEY=VALUE (repeatable; e.g. width_mm=1.2, seed=2); the shipped "
+                  "calibration is for the defaults, so use --no-calibration or a calibration made for these")
+      ->take_all();
   cmd->add_flag("--json", opt->json, "print one JSON object");
   cmd->callback([opt] {
     firmware::LayerCommands c;
+    firmware::WindowSettings settings;
     try {
       c = layer_commands(opt->commands);
+      settings = window_settings(opt->window);
       std::array<char, 96> why{};
       if (!firmware::check_commands(c, why)) throw std::invalid_argument(why.data());
       if (opt->model != "realtime" && opt->model != "fitted" && opt->model != "full")
@@ -58,7 +65,6 @@ void add_predict_command(CLI::App& app) {
         p = full.predict(c, opt->deadline_s);
         j["calibration"] = nullptr;
       } else {
-        const firmware::WindowSettings settings;
         firmware::Calibration cal;
         if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
         firmware::RealtimePredictor rt(settings, cal);
@@ -88,6 +94,9 @@ void add_predict_command(CLI::App& app) {
       }
       if (p.error == firmware::PredictError::invalid_commands) set_exit_code(2);
       else if (p.fidelity == firmware::Fidelity::none) set_exit_code(1);
+    } catch (const std::invalid_argument& e) {  // window settings the core refuses
+      report_error("predict", e.what());
+      set_exit_code(2);
     } catch (const std::exception& e) {
       report_error("predict", e.what());
       set_exit_code(1);

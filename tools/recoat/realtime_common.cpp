@@ -70,6 +70,42 @@ firmware::LayerCommands layer_commands(const CommandOptions& o) {
   return c;
 }
 
+firmware::WindowSettings window_settings(const std::vector<std::string>& assignments) {
+  firmware::WindowSettings s;
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    const std::string key = a.substr(0, eq), text = eq == std::string::npos ? "" : a.substr(eq + 1);
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (eq == std::string::npos || text.empty() || used != text.size())
+      throw std::invalid_argument("--window " + a + ": expected KEY=NUMBER");
+    if (key == "width_mm") s.width_mm = v;
+    else if (key == "feed_height_mm") s.feed_height_mm = v;
+    else if (key == "active_behind_mm") s.active_behind_mm = v;
+    else if (key == "frozen_behind_mm") s.frozen_behind_mm = v;
+    else if (key == "warmup_mm") s.warmup_mm = v;
+    else if (key == "measure_mm") s.measure_mm = v;
+    else if (key == "bin_mm") s.bin_mm = v;
+    else if (key == "stiffness_factor") s.stiffness_factor = v;
+    else if (key == "step_fraction") s.step_fraction = v;
+    else if (key == "particle_scale") s.particle_scale = v;
+    else if (key == "prefeed_s") s.prefeed_s = v;
+    else if (key == "capacity") s.capacity = int(v);
+    else if (key == "seed") s.seed = std::uint64_t(v);
+    else
+      throw std::invalid_argument("--window " + a + ": unknown key '" + key +
+                                  "' (width_mm, feed_height_mm, active_behind_mm, frozen_behind_mm, warmup_mm, "
+                                  "measure_mm, bin_mm, stiffness_factor, step_fraction, particle_scale, prefeed_s, "
+                                  "capacity, seed)");
+  }
+  return s;
+}
+
 firmware::Calibration load_calibration(const std::string& path, const firmware::WindowSettings& settings) {
   return sim::read_calibration_file(path.empty() ? shipped_calibration_path() : path, settings).calibration;
 }
