@@ -24,6 +24,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)  # `recoat sweep` under mpirun/srun (O
 add_subdirectory(firmware_model)
 add_subdirectory(msgs)
 add_subdirectory(sim)
+add_subdirectory(bridge)
 add_subdirectory(tools)
 
 include(CTest)

@@ -26,6 +26,7 @@ recoat_module_tests(msgs recoat_msgs)
 # lcm-gen's decode() reads its fingerprint through a helper GCC cannot see into once inlined
 # ("msg_hash may be used uninitialized"): a false positive in generated code.
 target_compile_options(tests_msgs PRIVATE -Wno-maybe-uninitialized)
+recoat_module_tests(bridge recoat_bridge)
 recoat_module_tests(sim recoat_sim nlohmann_json::nlohmann_json)
 recoat_module_tests(tools recoat_sim nlohmann_json::nlohmann_json)
 # The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there).
@@ -33,6 +34,7 @@ file(GLOB recoat_sweep_logic CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/recoa
 if(TARGET tests_tools)
   target_sources(tests_tools PRIVATE ${recoat_sweep_logic})
   target_link_libraries(tests_tools PRIVATE MPI::MPI_CXX)  # sweep_mpi.cpp is among them
+  target_link_libraries(tests_tools PRIVATE recoat_demo_printer)  # demo_printer_test.cpp
 endif()
 
 # `recoat sweep` under `mpirun -np 3` gives the table of the same sweep in child processes, and

@@ -14,6 +14,10 @@ void add_effects_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_pareto_command(CLI::App& app);
+void add_bridge_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_demo_printer_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 // A subcommand's action sets the process exit code here (0 success, 1 runtime failure,
 // 2 bad input); main() returns it.

@@ -16,6 +16,10 @@ int main(int argc, char** argv) {
   recoat::cli::add_calibrate_command(app);
   recoat::cli::add_predict_command(app);
   recoat::cli::add_pareto_command(app);
+  recoat::cli::add_bridge_command(app);
+  recoat::cli::add_replay_command(app);
+  recoat::cli::add_demo_printer_command(app);
+  recoat::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,55 @@
+// Options, model and log shared by `recoat bridge` and `recoat replay` (bridge_common.hpp).
+#include "tools/recoat/bridge_common.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "tools/recoat/realtime_common.hpp"
+
+namespace recoat::cli {
+
+void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& default_db) {
+  o.db = default_db;
+  cmd->add_option("--db", o.db, "the SQLite log (default " + default_db + "; docs/database.md)");
+  cmd->add_option("--calibration", o.calibration, "calibration file (default: the shipped one)");
+  cmd->add_flag("--no-calibration", o.no_calibration, "the window DEM's raw porosity, no fitted tier");
+  cmd->add_option("--deadline", o.deadline_s, "seconds the model may take per layer (default 2)");
+  cmd->add_option("--stale-after", o.stale_after_s,
+                  "seconds a message's utime may differ from its receive time (default 5)");
+  cmd->add_option("--prediction-queue", o.prediction_queue, "layers that may wait for the model (default 32)");
+}
+
+bridge::BridgeSettings bridge_settings(const BridgeOptions& o) {
+  if (!(o.deadline_s > 0)) throw std::invalid_argument("--deadline must be > 0 s");
+  if (!(o.stale_after_s > 0)) throw std::invalid_argument("--stale-after must be > 0 s");
+  if (o.prediction_queue < 1) throw std::invalid_argument("--prediction-queue must be at least 1");
+  bridge::BridgeSettings s;
+  s.deadline_s = o.deadline_s;
+  s.limits.stale_after_s = o.stale_after_s;
+  s.prediction_queue_capacity = o.prediction_queue;
+  s.model_name = o.no_calibration ? "realtime (uncalibrated)" : "realtime";
+  return s;
+}
+
+std::unique_ptr<firmware::RealtimePredictor> bridge_predictor(const BridgeOptions& o) {
+  const firmware::WindowSettings settings;
+  firmware::Calibration cal;
+  if (!o.no_calibration) cal = load_calibration(o.calibration, settings);
+  return std::make_unique<firmware::RealtimePredictor>(settings, cal);
+}
+
+std::unique_ptr<bridge::JobLog> open_job_log(const std::string& path, std::string& why) {
+  try {
+    const std::filesystem::path p(path);
+    if (path.rfind("file:", 0) != 0 && p.has_parent_path()) {
+      std::error_code ec;
+      std::filesystem::create_directories(p.parent_path(), ec);  // a failure shows in the open below
+    }
+    return std::make_unique<bridge::JobLog>(path);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+}  // namespace recoat::cli
