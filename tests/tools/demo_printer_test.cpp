@@ -25,6 +25,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::int64_t kStartUtime = 1767225600000000;  // 2026-01-01T00:00:00Z, as the build's log
+// Copies of lcm-gen's in-class constants: Catch binds what it compares by reference, and the
+// generated class has no out-of-line definition to bind to.
+constexpr std::int8_t kPassStart = lcmt_layer_command::PASS_START;
+constexpr std::int8_t kPassEnd = lcmt_layer_command::PASS_END;
 
 DemoJobOptions job_of(int layers) {
   DemoJobOptions o;
@@ -108,10 +112,10 @@ TEST_CASE("demo job: every layer has one PASS_START then one PASS_END, layers in
     const lcmt_layer_command& c = as<lcmt_layer_command>(e);
     CHECK(c.layer == expected_layer);
     if (!in_pass) {
-      CHECK(c.event == lcmt_layer_command::PASS_START);
+      CHECK(c.event == kPassStart);
       in_pass = true;
     } else {
-      CHECK(c.event == lcmt_layer_command::PASS_END);
+      CHECK(c.event == kPassEnd);
       in_pass = false;
       ++expected_layer;
     }
@@ -171,7 +175,7 @@ TEST_CASE("demo job: exactly one bad message, the documented NaN speed in layer 
   CHECK(as<lcmt_recoater_speed>(b).layer == 25);
   // It comes after the layer's valid set-point and before its pass, 0.2 s into the layer's cycle.
   CHECK(b.offset_us == 25 * 6000000LL + 200000);
-  CHECK(b.offset_us < layer_event(events, 25, lcmt_layer_command::PASS_START).offset_us);
+  CHECK(b.offset_us < layer_event(events, 25, kPassStart).offset_us);
   CHECK(speed_at_pass_start(events, 25) == 120.0);
 }
 
@@ -251,8 +255,8 @@ TEST_CASE("demo job: the speed, vibration, thickness and sand changes sit where 
     INFO("layer " << k);
     const double speed = k < 20 ? 160.0 : k < 40 ? 120.0 : 200.0;
     CHECK(speed_at_pass_start(events, k) == speed);
-    const lcmt_layer_command& start = as<lcmt_layer_command>(layer_event(events, k, lcmt_layer_command::PASS_START));
-    const lcmt_layer_command& end = as<lcmt_layer_command>(layer_event(events, k, lcmt_layer_command::PASS_END));
+    const lcmt_layer_command& start = as<lcmt_layer_command>(layer_event(events, k, kPassStart));
+    const lcmt_layer_command& end = as<lcmt_layer_command>(layer_event(events, k, kPassEnd));
     CHECK(start.thickness_mm == (k < 3 ? 0.34 : 0.28));
     const bool lot_b = k >= 45 && k < 55;
     CHECK(start.sand_lot == (lot_b ? "LOT-B-5:5" : "LOT-A-3:7"));
@@ -276,12 +280,12 @@ TEST_CASE("demo job: the speed, vibration, thickness and sand changes sit where 
   std::map<int, double> mid_pass;
   for (const DemoEvent& e : events) {
     if (e.channel != kSpeedChannel) continue;
-    const std::int64_t start = layer_event(events, e.layer, lcmt_layer_command::PASS_START).offset_us;
-    const std::int64_t end = layer_event(events, e.layer, lcmt_layer_command::PASS_END).offset_us;
+    const std::int64_t start = layer_event(events, e.layer, kPassStart).offset_us;
+    const std::int64_t end = layer_event(events, e.layer, kPassEnd).offset_us;
     if (e.offset_us > start && e.offset_us < end) mid_pass[e.layer] = as<lcmt_recoater_speed>(e).speed_mm_s;
   }
   CHECK(mid_pass == std::map<int, double>{{10, 120.0}, {50, 160.0}});
-  CHECK(layer_event(events, 10, lcmt_layer_command::PASS_START).offset_us + std::llround(90.0 / 160 * 1e6) ==
+  CHECK(layer_event(events, 10, kPassStart).offset_us + std::llround(90.0 / 160 * 1e6) ==
         10 * 6000000LL + 500000 + 562500);
 }
 

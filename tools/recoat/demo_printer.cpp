@@ -81,15 +81,20 @@ void add_demo_printer_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "demo-printer", "publish a demo print job over LCM at real pace, as a printer controller would, or write it to an LCM log");
   CLI::Option* lcm_opt = cmd->add_option(
-      "--lcm", opt->lcm_url, std::string("LCM URL to publish on (default ") + demo::kDefaultLcmUrl + ")");
-  cmd->add_option("--layers", opt->layers, "layers of the job (default 60)");
-  cmd->add_option("--job", opt->job_id, "job id (default demo-0001)");
-  cmd->add_option("--cycle-s", opt->cycle_s, "seconds per layer: set-points, pass, return and printing (default 6)");
-  CLI::Option* pace_opt = cmd->add_option("--pace", opt->pace, "publish X times faster than real pace (default 1)");
+      "--lcm", opt->lcm_url, std::string("LCM URL to publish on (default ") + demo::kDefaultLcmUrl + ")")
+      ->type_name("URL");
+  cmd->add_option("--layers", opt->layers, "layers of the job (default 60)")->type_name("N");
+  cmd->add_option("--job", opt->job_id, "job id (default demo-0001)")->type_name("ID");
+  cmd->add_option("--cycle-s", opt->cycle_s, "seconds per layer: set-points, pass, return and printing (default 6)")
+      ->type_name("S");
+  CLI::Option* pace_opt = cmd->add_option("--pace", opt->pace, "publish X times faster than real pace (default 1)")
+                                ->type_name("X");
   cmd->add_option("--write-log", opt->write_log,
-                  "write the job into this LCM log file at real pace's timestamps, without waiting, and publish nothing");
+                  "write the job into this LCM log file at real pace's timestamps, without waiting, and publish nothing")
+      ->type_name("FILE");
   CLI::Option* start_opt = cmd->add_option(
-      "--start-utime", opt->start_utime, "with --write-log: the job's start, microseconds since the Unix epoch (default now)");
+      "--start-utime", opt->start_utime, "with --write-log: the job's start, microseconds since the Unix epoch (default now)")
+      ->type_name("UTIME");
   cmd->add_flag("--json", opt->json, "print one JSON object instead of the summary line");
   // Unknown arguments reach the callback, which refuses them with status 2 (CLI11's own parse
   // errors have other exit codes).
