@@ -79,19 +79,22 @@ const char* sqlite_code_name(int code) {
   }
 }
 
-// "database or disk is full (SQLITE_FULL)", from the connection's last error. The primary
-// codes a caller must act on get a plain-words tail, since SQLite's own text says
-// "readonly" and the bridge's operators read "read-only".
+// "database or disk is full (SQLITE_FULL)", from the connection's last error.
 std::string sqlite_reason(sqlite3* db, int rc) {
   std::string reason = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-  reason += std::string(" (") + sqlite_code_name(rc) + ")";
+  return reason + " (" + sqlite_code_name(rc) + ")";
+}
+
+// What the codes a caller must act on mean, in plain words, to follow the record named: SQLite's
+// own text says "readonly" and the bridge's operators read "read-only".
+std::string sqlite_hint(int rc) {
+  if (rc == SQLITE_CONSTRAINT_PRIMARYKEY) return ": it is already in the log";
   switch (rc & 0xff) {
-    case SQLITE_READONLY: reason += ": the database is read-only"; break;
-    case SQLITE_FULL: reason += ": the disk or the database's size limit is full"; break;
-    case SQLITE_BUSY: reason += ": another connection held the lock for over 2 s"; break;
-    default: break;
+    case SQLITE_READONLY: return ": the database is read-only";
+    case SQLITE_FULL: return ": the disk, or the database's size limit, is full";
+    case SQLITE_BUSY: return ": another connection held the write lock for over 2 s";
+    default: return "";
   }
-  return reason;
 }
 
 struct Connection {
@@ -182,7 +185,7 @@ std::string query_text(sqlite3* db, const std::string& path, const char* sql, co
   const int rc = s.step();
   if (rc == SQLITE_ROW) return s.column_text(0);
   if (rc == SQLITE_DONE) return "";
-  throw std::runtime_error(path + ": " + doing + ": " + sqlite_reason(db, rc));
+  throw std::runtime_error(path + ": " + doing + ": " + sqlite_reason(db, rc) + sqlite_hint(rc));
 }
 
 int user_version(sqlite3* db, const std::string& path) {
@@ -318,7 +321,7 @@ void open_connection(Connection& c, const std::string& path) {
   const int rc = sqlite3_open_v2(path.c_str(), &c.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_URI,
                                  nullptr);
   if (rc != SQLITE_OK)
-    throw std::runtime_error(path + ": cannot open the log: " + sqlite_reason(c.db, rc));
+    throw std::runtime_error(path + ": cannot open the log: " + sqlite_reason(c.db, rc) + sqlite_hint(rc));
   sqlite3_extended_result_codes(c.db, 1);
   sqlite3_busy_timeout(c.db, kBusyTimeout_ms);
 }
@@ -387,12 +390,15 @@ struct JobLog::Impl {
   // "database or disk is full (SQLITE_FULL)" with the path in front.
   std::string failure(int rc) const { return path + ": " + sqlite_reason(db(), rc); }
 
+  // The result code of the last failed write statement, for sqlite_hint().
+  int failed_rc = SQLITE_OK;
+
   // Runs a write statement to completion; on failure returns SQLite's reason.
   bool run(Statement& s, std::string& why) {
     const int rc = s.step();
     if (rc == SQLITE_DONE || rc == SQLITE_ROW) return true;
     why = failure(rc);
-    if (rc == SQLITE_CONSTRAINT_PRIMARYKEY && &s == &insert_layer) why += " (the layer is already in the log)";
+    failed_rc = rc;
     return false;
   }
 
@@ -586,27 +592,24 @@ bool JobLog::write(const std::vector<LogRecord>& batch) {
     m.last_error.clear();
     return true;
   }
+  // E.g. "out/demo.db: database or disk is full (SQLITE_FULL) writing layer 12 of job demo-0001
+  // (record 3 of 5): the disk, or the database's size limit, is full; nothing of the batch was
+  // written".
   std::string why;
-  if (!m.run(m.begin.reset(), why)) {
-    m.last_error = why + " starting the transaction for a batch of " + batch_size;
+  const auto fail = [&](const std::string& where) {
+    m.last_error = why + where + sqlite_hint(m.failed_rc) + "; nothing of the batch was written";
     m.rollback();
     return false;
-  }
+  };
+  if (!m.run(m.begin.reset(), why)) return fail(" starting the transaction for a batch of " + batch_size);
   for (std::size_t i = 0; i < batch.size(); ++i) {
     const bool ok = std::visit([&](const auto& r) { return m.write_record(r, why); }, batch[i]);
     if (!ok) {
       const std::string what = std::visit([](const auto& r) { return describe(r); }, batch[i]);
-      m.last_error = why + " writing " + what + " (record " + std::to_string(i + 1) + " of " +
-                     std::to_string(batch.size()) + "); nothing of the batch was written";
-      m.rollback();
-      return false;
+      return fail(" writing " + what + " (record " + std::to_string(i + 1) + " of " + std::to_string(batch.size()) + ")");
     }
   }
-  if (!m.run(m.commit.reset(), why)) {
-    m.last_error = why + " committing a batch of " + batch_size + "; nothing of the batch was written";
-    m.rollback();
-    return false;
-  }
+  if (!m.run(m.commit.reset(), why)) return fail(" committing a batch of " + batch_size);
   m.last_error.clear();
   return true;
 }

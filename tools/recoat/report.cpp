@@ -86,6 +86,9 @@ bool write_chart(const std::string& path, const std::string& db, const std::stri
     models.insert(l.model);
   }
   if (!any_finite) return false;
+  // Layers are whole numbers: a margin of one layer, not a padding to "nice" negative ticks.
+  chart.x.min = layers.front().layer - 1.0;
+  chart.x.max = layers.back().layer + 1.0;
   chart.series.push_back(porosity);
   if (!missed.points.empty()) chart.series.push_back(missed);
   if (!fitted.points.empty()) chart.series.push_back(fitted);
@@ -94,7 +97,11 @@ bool write_chart(const std::string& path, const std::string& db, const std::stri
   for (const auto& [reason, n] : events) ev += (ev.empty() ? "" : ", ") + reason + " " + std::to_string(n);
   chart.notes.push_back("events: " + (ev.empty() ? std::string("none") : ev));
   if (any_gap) chart.notes.push_back("a gap in the line: a layer without a prediction (see the table)");
-  sim::write_svg_chart(path, chart);
+  try {
+    sim::write_svg_chart(path, chart);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write the chart " + path + ": " + e.what());
+  }
   return true;
 }
 
