@@ -616,6 +616,20 @@ bool JobLog::write(const std::vector<LogRecord>& batch) {
 
 const std::string& JobLog::last_error() const { return impl_->last_error; }
 
+bool JobLog::last_error_is_lasting() const {
+  const Impl& m = *impl_;
+  if (m.last_error.empty() || m.read_only) return false;  // read-only: the records wait for a writable log
+  switch (m.failed_rc & 0xff) {  // the primary result code
+    case SQLITE_CONSTRAINT:
+    case SQLITE_MISMATCH:
+    case SQLITE_TOOBIG:
+    case SQLITE_RANGE:
+      return true;
+    default:
+      return false;
+  }
+}
+
 std::optional<JobProgress> JobLog::progress(const std::string& job_id) const {
   Impl& m = *impl_;
   std::lock_guard lock(m.mutex);

@@ -70,6 +70,11 @@ class JobLog {
   // is full (SQLITE_FULL) writing layer 12 of job demo-0001".
   bool write(const std::vector<LogRecord>& batch);
   const std::string& last_error() const;
+  // After a failed write(): false when the same batch could succeed later (a full disk, a
+  // read-only or busy file, an I/O error), true when it never can (a record the schema refuses,
+  // such as a layer already in the log). The bridge retries the first kind and, for the second,
+  // writes the records one by one, dropping and counting only those refused.
+  bool last_error_is_lasting() const;
 
   // The job's progress, from committed layers; nullopt if the job is not in the log.
   std::optional<JobProgress> progress(const std::string& job_id) const;

@@ -30,6 +30,7 @@ ReplayResult replay_log(const std::string& path, ShadowBridge& bridge, const Rep
     last_ts = event->timestamp;
     ++result.events;
     last_good_offset = std::ftell(log.getFilePtr());
+    ++result.per_channel[event->channel];
     if (settings.pace > 0) {
       const double offset_s = (event->timestamp - first_ts) * 1e-6 / settings.pace;
       std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace recoat::bridge {
@@ -26,6 +27,7 @@ struct ReplayResult {
   std::int64_t other_events = 0;    // on other channels, skipped
   double recorded_s = 0;            // first to last event, by the log's timestamps
   double wall_s = 0;                // the replay's own wall time, until every layer is predicted and logged
+  std::map<std::string, std::int64_t> per_channel;  // events read, by channel
   std::string damage;               // empty, or where a damaged/truncated log stopped
 };
 

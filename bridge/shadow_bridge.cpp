@@ -273,6 +273,34 @@ void ShadowBridge::log_loop() {
       space_ready_.notify_all();
       continue;
     }
+    if (log_->last_error_is_lasting()) {
+      // A record the schema refuses (it can never be written): write the others one by one and
+      // drop only the refused, counted and noted, so one bad record costs no good one.
+      std::vector<LogRecord> one(1);
+      std::int64_t refused = 0, written_layers = 0;
+      std::string first_reason;
+      for (auto& r : batch) {
+        one[0] = std::move(r);
+        if (log_->write(one)) {
+          if (auto* layer = std::get_if<LayerRecord>(&one[0])) {
+            ++written_layers;
+            if (on_committed_) on_committed_(*layer);
+          }
+        } else {
+          if (first_reason.empty()) first_reason = log_->last_error();
+          ++refused;
+        }
+      }
+      {
+        std::lock_guard lock(mutex_);
+        counts_.committed_layers += written_layers;
+        counts_.dropped_records += refused;
+        writing_ = false;
+      }
+      space_ready_.notify_all();
+      if (refused > 0) note(wall_utime(), "log_refused", std::to_string(refused) + " records the log refused were dropped; the first: " + first_reason);
+      continue;
+    }
     // The write failed (read-only file, full disk, ...): keep the batch at the head of the queue
     // within its capacity, say so in the status, and try again in a second. The bridge goes on
     // predicting and publishing meanwhile.

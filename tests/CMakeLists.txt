@@ -49,3 +49,13 @@ set_tests_properties(tools.sweep_under_mpirun_matches_child_processes PROPERTIES
 add_test(NAME tools.predict_command_keeps_its_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/predict_cli_test.sh $<TARGET_FILE:recoat>)
 set_tests_properties(tools.predict_command_keeps_its_contract PROPERTIES TIMEOUT 300)
+
+# The bridge across processes over udpm:// in a private network namespace, with the real
+# lcm-logger and lcm-logplayer (tests/bridge/udpm_test.sh); and SIGKILL at 20 random moments
+# (tests/bridge/sigkill_test.sh) on the demo job's log, written at build time.
+add_test(NAME bridge.udpm_across_processes_with_lcm_logger_and_logplayer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/udpm_test.sh $<TARGET_FILE:recoat>)
+set_tests_properties(bridge.udpm_across_processes_with_lcm_logger_and_logplayer PROPERTIES TIMEOUT 300)
+add_test(NAME bridge.sigkill_at_random_moments_loses_no_committed_layer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/sigkill_test.sh $<TARGET_FILE:recoat> ${RECOAT_DEMO_LOG})
+set_tests_properties(bridge.sigkill_at_random_moments_loses_no_committed_layer PROPERTIES TIMEOUT 600)

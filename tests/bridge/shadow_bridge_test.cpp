@@ -232,3 +232,38 @@ TEST_CASE("A full disk is reported, the layers wait, and are written once there 
   CHECK(bridge.counts().dropped_records == 0);  // kept while the disk was full, none lost
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("A layer the log already holds is refused by the log alone; the rest of its batch is written",
+          "[bridge][shadow_bridge]") {
+  const auto dir = fresh_dir("lasting");
+  const std::string path = (dir / "lasting.db").string();
+  auto predictor = window_predictor();
+  const std::int64_t t = now_utime();
+  auto feed_layer0 = [&](ShadowBridge& bridge, const std::string& job) {
+    auto s = encode(speed(job, 0, 160, t));
+    bridge.handle(kSpeedChannel, s.data(), s.size(), t);
+    auto a = encode(pass_start(job, 0, t));
+    bridge.handle(kLayerChannel, a.data(), a.size(), t);
+    auto b = encode(pass_end(job, 0, t + 1'000'000));
+    bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
+    bridge.finish();
+  };
+  {
+    JobLog log(path);
+    ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
+    feed_layer0(bridge, "job-A");
+    feed_layer0(bridge, "job-B");  // the latest job: a restarted bridge resumes job-B
+    REQUIRE(bridge.counts().committed_layers == 2);
+  }
+  JobLog log(path);
+  ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
+  feed_layer0(bridge, "job-A");  // job-A's layer 0 again: new to the tracker, not to the log
+  REQUIRE(wait_for([&] { return bridge.counts().dropped_records == 1; }, 10));
+  bridge.finish();
+  CHECK(bridge.counts().committed_layers == 0);
+  CHECK(bridge.log_health().empty());  // not a lasting degradation: the log takes the rest
+  CHECK(log.layers("job-A").size() == 1);
+  // The speed set-point and the pass messages of the refused layer's batch are in the log.
+  CHECK(log.event_counts("").count("log_refused") == 1);
+  std::filesystem::remove_all(dir);
+}

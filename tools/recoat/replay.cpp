@@ -116,7 +116,9 @@ void add_replay_command(CLI::App& app) {
       j["committed_layers"] = c.committed_layers;
       j["dropped"] = c.dropped_layers + c.dropped_records;
       j["events"] = r.events;
+      j["printer_channel_events"] = r.printer_events;
       j["other_channel_events"] = r.other_events;
+      j["channels"] = r.per_channel;
       j["recorded_s"] = r.recorded_s;
       j["wall_s"] = r.wall_s;
       j["speedup"] = r.wall_s > 0 ? r.recorded_s / r.wall_s : 0.0;
