@@ -59,3 +59,9 @@ set_tests_properties(bridge.udpm_across_processes_with_lcm_logger_and_logplayer 
 add_test(NAME bridge.sigkill_at_random_moments_loses_no_committed_layer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/sigkill_test.sh $<TARGET_FILE:recoat> ${RECOAT_DEMO_LOG})
 set_tests_properties(bridge.sigkill_at_random_moments_loses_no_committed_layer PROPERTIES TIMEOUT 600)
+
+# `recoat replay` and `recoat report` keep their contract on the demo log: JSON keys, every layer
+# at window_dem, resume, truncated/garbage/missing logs, an unwritable log (tests/tools/replay_cli_test.sh).
+add_test(NAME tools.replay_command_keeps_its_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/replay_cli_test.sh $<TARGET_FILE:recoat> ${RECOAT_DEMO_LOG})
+set_tests_properties(tools.replay_command_keeps_its_contract PROPERTIES TIMEOUT 300)
