@@ -95,7 +95,9 @@ TEST_CASE("Over memq:// each layer is predicted at window_dem fidelity, publishe
   auto predictor = window_predictor();
   JobLog log((dir / "bridge.db").string());
   ShadowPublisher publisher(lcm);
-  ShadowBridge bridge(predictor, &log, &publisher, BridgeSettings{});
+  BridgeSettings settings;
+  settings.deadline_s = 30;  // fidelity is checked here, not speed: a busy machine must not cut a layer short
+  ShadowBridge bridge(predictor, &log, &publisher, settings);
   LiveSettings live;
   live.status_period_s = 0.2;
   live.stop_on_signal = false;

@@ -38,7 +38,7 @@ porosities_in() { sqlite3 "$1" "select layer, porosity from predictions order by
 
 layers=6
 # 1. Live.
-"$recoat" bridge --lcm "$url" --db "$work/live.db" >"$work/bridge.out" 2>"$work/bridge.err" &
+"$recoat" bridge --lcm "$url" --db "$work/live.db" --deadline 60 >"$work/bridge.out" 2>"$work/bridge.err" &
 pids+=($!); bridge_pid=$!
 lcm-logger --lcm-url="$url" -f -q "$work/job.lcmlog" >"$work/logger.out" 2>&1 &
 pids+=($!); logger_pid=$!
@@ -56,20 +56,23 @@ kill -INT "$logger_pid"; wait "$logger_pid" || true
   || fail "the demo job's one bad message was not rejected as not_finite"
 
 # What the logger recorded, counted by `recoat replay` (it reads the log with lcm::LogFile).
-"$recoat" replay "$work/job.lcmlog" --db "$work/replayed.db" --json >"$work/replay.out" 2>"$work/replay.err" \
+"$recoat" replay "$work/job.lcmlog" --db "$work/replayed.db" --deadline 60 --json >"$work/replay.out" 2>"$work/replay.err" \
   || fail "recoat replay of the recording failed"
 sent=$(sed -n 's/.*"events": *\([0-9]*\).*/\1/p' "$work/printer.out" | head -1)
 recorded_printer=$(sed -n 's/.*"printer_channel_events": *\([0-9]*\).*/\1/p' "$work/replay.out")
 [ -n "$sent" ] && [ "$sent" = "$recorded_printer" ] \
   || fail "printer channels carry $recorded_printer events, the demo printer sent $sent (shadow mode)"
 grep -q "\"POROSITY_PREDICTION\": $layers" "$work/replay.out" || fail "the recording lacks $layers predictions"
+# Nothing accepted is lost: every message but the one bad is in the live log's commands.
+[ "$(sqlite3 "$work/live.db" "select count(*) from commands")" = $((sent - 1)) ] \
+  || fail "live.db holds $(sqlite3 "$work/live.db" "select count(*) from commands") commands, expected $((sent - 1))"
 grep -q '"RECOAT_BRIDGE_STATUS": [1-9]' "$work/replay.out" || fail "the recording has no bridge status"
 [ "$(layers_in "$work/replayed.db")" = $layers ] || fail "recoat replay predicted $(layers_in "$work/replayed.db") layers"
 
 # 2. lcm-logplayer to a second bridge. The messages' utimes are from the recording, so the
 # bridge is told to accept stamps up to an hour old (recoat replay judges by the recorded
 # receive time instead and needs no such option).
-"$recoat" bridge --lcm "$url" --db "$work/played.db" --stale-after 3600 >"$work/played.out" 2>"$work/played.err" &
+"$recoat" bridge --lcm "$url" --db "$work/played.db" --deadline 60 --stale-after 3600 >"$work/played.out" 2>"$work/played.err" &
 pids+=($!); played_pid=$!
 wait_lines "$work/played.err" "listening" 1 20 || fail "the second bridge did not start"
 sleep 0.5
@@ -78,7 +81,9 @@ lcm-logplayer --lcm-url="$url" -s 4 -e '^(RECOATER_SPEED|RECOATER_VIBRATION|LAYE
 wait_lines "$work/played.out" "^committed" $layers 60 || fail "the logplayer's bridge committed fewer than $layers layers"
 kill -INT "$played_pid"; wait "$played_pid" || fail "the second bridge did not stop cleanly"
 
-# 3. The same commands give the same predictions, whichever way they came.
+# 3. The same commands give the same predictions, whichever way they came. (Each bridge has a
+# deadline of 60 s so that no layer is cut short by a busy machine: the window DEM then runs
+# to its end and is deterministic.)
 [ "$(porosities_in "$work/live.db")" = "$(porosities_in "$work/played.db")" ] \
   || fail "lcm-logplayer's predictions differ from the live ones"
 [ "$(porosities_in "$work/live.db")" = "$(porosities_in "$work/replayed.db")" ] \

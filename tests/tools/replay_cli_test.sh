@@ -17,7 +17,9 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 count() { grep -o "$1" <<<"$2" | wc -l; }
 
-out=$("$recoat" replay "$demo" --db "$work/demo.db" --json)
+# A deadline of 30 s: the fidelity is checked here, not the speed (tools/bench/bridge_speed.sh),
+# and a busy test machine must not push a layer down to the fitted tier.
+out=$("$recoat" replay "$demo" --db "$work/demo.db" --deadline 30 --json)
 for key in layers job_id layer porosity fidelity deadline_met accepted rejected wall_s; do
   grep -q "\"$key\"" <<<"$out" || fail "missing key $key"
 done
