@@ -14,18 +14,11 @@
 #include <vector>
 
 #include "bridge/channels.hpp"
+#include "bridge/wall_clock.hpp"
 #include "bridge/shadow_bridge.hpp"
 #include "bridge/shadow_publisher.hpp"
 
 namespace recoat::bridge {
-
-namespace {
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
 
 struct LiveLoop::Impl {
   lcm::LCM& lcm;

@@ -8,6 +8,7 @@
 #include <recoat_msgs/lcmt_porosity_prediction.hpp>
 
 #include "bridge/channels.hpp"
+#include "bridge/wall_clock.hpp"
 
 namespace recoat::bridge {
 
@@ -20,12 +21,6 @@ constexpr std::size_t kMaxBatch = 5000;
 // Layer records and notes about them may exceed the queue's capacity by this much: they are few
 // (one per layer) and they are what the log is for.
 constexpr std::size_t kEssentialHeadroom = 10000;
-
-std::int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 CommandRecord command_record(const PrinterMessage& message, std::string_view channel, std::int64_t received_utime) {
   CommandRecord r;
@@ -291,6 +286,10 @@ void ShadowBridge::log_loop() {
           ++refused;
         }
       }
+      // The note is queued before writing_ drops, so finish() waits for it too.
+      if (refused > 0)
+        note(wall_utime(), "log_refused",
+             std::to_string(refused) + " records the log refused were dropped; the first: " + first_reason);
       {
         std::lock_guard lock(mutex_);
         counts_.committed_layers += written_layers;
@@ -298,7 +297,6 @@ void ShadowBridge::log_loop() {
         writing_ = false;
       }
       space_ready_.notify_all();
-      if (refused > 0) note(wall_utime(), "log_refused", std::to_string(refused) + " records the log refused were dropped; the first: " + first_reason);
       continue;
     }
     // The write failed (read-only file, full disk, ...): keep the batch at the head of the queue

@@ -17,6 +17,7 @@
 #include "bridge/channels.hpp"
 #include "bridge/job_log.hpp"
 #include "bridge/live_loop.hpp"
+#include "bridge/wall_clock.hpp"
 #include "bridge/shadow_bridge.hpp"
 #include "bridge/shadow_publisher.hpp"
 #include "firmware_model/realtime_predictor.hpp"
@@ -27,11 +28,6 @@ using namespace recoat::bridge;
 using namespace recoat::bridge::test;
 
 namespace {
-
-std::int64_t now_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 long rss_kib() {
   std::ifstream status("/proc/self/status");
@@ -83,7 +79,7 @@ TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every v
   const auto start = std::chrono::steady_clock::now();
   for (int tick = 0; tick < kSeconds * 100; ++tick) {
     std::this_thread::sleep_until(start + std::chrono::milliseconds(10 * tick));
-    const std::int64_t t = now_utime();
+    const std::int64_t t = wall_utime();
     const int layer = tick / 100;  // one layer a second
     const int in_second = tick % 100;
     int published = 0;
@@ -122,7 +118,7 @@ TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every v
   loop_thread.join();
 
   const BridgeCounts c = bridge.counts();
-  const auto status = bridge.status(now_utime());
+  const auto status = bridge.status(wall_utime());
   const auto handling = bridge.handling_times_s();
   std::vector<double> sorted = handling;
   std::sort(sorted.begin(), sorted.end());

@@ -19,6 +19,7 @@
 #include "bridge/channels.hpp"
 #include "bridge/job_log.hpp"
 #include "bridge/live_loop.hpp"
+#include "bridge/wall_clock.hpp"
 #include "bridge/shadow_bridge.hpp"
 #include "bridge/shadow_publisher.hpp"
 #include "firmware_model/realtime_predictor.hpp"
@@ -29,11 +30,6 @@ using namespace recoat::bridge;
 using namespace recoat::bridge::test;
 
 namespace {
-
-std::int64_t now_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::filesystem::path fresh_dir(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("recoat_bridge_" + name + "_" + std::to_string(::getpid()));
@@ -112,7 +108,7 @@ TEST_CASE("Over memq:// each layer is predicted at window_dem fidelity, publishe
   };
   const std::string job = "memq-job";
   for (int layer = 0; layer < 3; ++layer) {
-    std::int64_t t = now_utime();
+    std::int64_t t = wall_utime();
     put(kSpeedChannel, speed(job, layer, 160, t));
     put(kVibrationChannel, vibration(job, layer, 100, 0.05, t));
     put(kLayerChannel, pass_start(job, layer, t));
@@ -130,7 +126,7 @@ TEST_CASE("Over memq:// each layer is predicted at window_dem fidelity, publishe
     }
     put(kLayerChannel, pass_end(job, layer, t + 1'125'000));
   }
-  put(kLayerChannel, pass_start(job, 0, now_utime()));  // an old layer: out of order
+  put(kLayerChannel, pass_start(job, 0, wall_utime()));  // an old layer: out of order
 
   REQUIRE(wait_for([&] { return bridge.counts().predictions == 3; }, 60));
   bridge.finish();
@@ -189,7 +185,7 @@ TEST_CASE("A read-only log is reported in the status and the bridge goes on pred
   JobLog log(read_only_uri(path));
   auto predictor = window_predictor();
   ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
-  const std::int64_t t = now_utime();
+  const std::int64_t t = wall_utime();
   for (int layer = 0; layer < 2; ++layer) {
     auto s = encode(speed("ro", layer, 160, t));
     bridge.handle(kSpeedChannel, s.data(), s.size(), t);
@@ -202,7 +198,7 @@ TEST_CASE("A read-only log is reported in the status and the bridge goes on pred
   REQUIRE(wait_for([&] { return !bridge.log_health().empty(); }, 10));
   CHECK(bridge.counts().predictions == 2);
   CHECK(bridge.counts().committed_layers == 0);
-  const auto status = bridge.status(now_utime());
+  const auto status = bridge.status(wall_utime());
   CHECK(status.health == "degraded");
   CHECK_THAT(status.detail, Catch::Contains("read-only"));
   std::filesystem::remove_all(dir);
@@ -214,7 +210,7 @@ TEST_CASE("A full disk is reported, the layers wait, and are written once there 
   log.set_max_page_count_for_test(1);  // no room for anything new
   auto predictor = window_predictor();
   ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
-  const std::int64_t t = now_utime();
+  const std::int64_t t = wall_utime();
   // More events than the pages the file has free (SQLite fills partly used pages first).
   const std::uint8_t garbage[] = {9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9};
   for (int i = 0; i < 3000; ++i) bridge.handle(kSpeedChannel, garbage, sizeof garbage, t);
@@ -225,7 +221,7 @@ TEST_CASE("A full disk is reported, the layers wait, and are written once there 
   auto b = encode(pass_end("full", 0, t + 1'000'000));
   bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
   REQUIRE(wait_for([&] { return bridge.counts().predictions == 1 && !bridge.log_health().empty(); }, 30));
-  CHECK_THAT(bridge.status(now_utime()).detail, Catch::Contains("full"));
+  CHECK_THAT(bridge.status(wall_utime()).detail, Catch::Contains("full"));
   CHECK(bridge.counts().committed_layers == 0);
   log.set_max_page_count_for_test(1 << 30);  // room again
   REQUIRE(wait_for([&] { return bridge.counts().committed_layers == 1; }, 10));  // the retry, within ~1 s
@@ -240,7 +236,7 @@ TEST_CASE("A layer the log already holds is refused by the log alone; the rest o
   const auto dir = fresh_dir("lasting");
   const std::string path = (dir / "lasting.db").string();
   auto predictor = window_predictor();
-  const std::int64_t t = now_utime();
+  const std::int64_t t = wall_utime();
   auto feed_layer0 = [&](ShadowBridge& bridge, const std::string& job) {
     auto s = encode(speed(job, 0, 160, t));
     bridge.handle(kSpeedChannel, s.data(), s.size(), t);
