@@ -118,6 +118,7 @@ void ShadowBridge::reject(const CheckedMessage& checked, std::string_view channe
 
 void ShadowBridge::handle(std::string_view channel, const void* data, std::size_t size, std::int64_t received_utime) {
   const auto start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::duration waited{};
   CheckedMessage checked = decode_and_check(channel, data, size, received_utime, settings_.limits);
   if (!checked.ok) {
     reject(checked, channel, checked.reason, checked.detail, received_utime);
@@ -143,8 +144,12 @@ void ShadowBridge::handle(std::string_view channel, const void* data, std::size_
       push_log(command_record(checked.message, channel, received_utime));
       if (d.pass) {
         std::unique_lock lock(mutex_);
-        if (settings_.wait_when_full)
+        if (settings_.wait_when_full && pending_layers_.size() >= settings_.prediction_queue_capacity) {
+          // A replay waits for the model here; that is prediction time, not handling time.
+          const auto wait_start = std::chrono::steady_clock::now();
           space_ready_.wait(lock, [&] { return pending_layers_.size() < settings_.prediction_queue_capacity; });
+          waited += std::chrono::steady_clock::now() - wait_start;
+        }
         if (pending_layers_.size() < settings_.prediction_queue_capacity) {
           pending_layers_.push_back({std::move(*d.pass), received_utime});
           lock.unlock();
@@ -166,7 +171,7 @@ void ShadowBridge::handle(std::string_view channel, const void* data, std::size_
       }
     }
   }
-  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start - waited).count();
   std::lock_guard lock(mutex_);
   handling_s_[handling_next_++ % kHandlingSamples] = took_s;
 }

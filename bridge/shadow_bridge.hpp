@@ -95,7 +95,8 @@ class ShadowBridge {
   // The status message (RECOAT_BRIDGE_STATUS) as of `now_utime`.
   recoat_msgs::lcmt_recoat_bridge_status status(std::int64_t now_utime) const;
   std::vector<LayerOutcome> outcomes() const;
-  // Wall time handle() took per message, seconds (the latest 2^17 messages).
+  // Wall time handle() took per message, seconds (the latest 2^17 messages), apart from a
+  // replay's wait for room in the prediction queue (wait_when_full), which is the model's time.
   std::vector<double> handling_times_s() const;
   std::string log_health() const;  // empty when the log is writing fine
 

@@ -108,9 +108,14 @@ TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every v
   }
   const double publish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Every valid layer gets its prediction.
+  // Every message is handled (the loop may still be draining memq's queue) and every valid
+  // layer gets its prediction.
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (bridge.counts().predictions < layers_sent && std::chrono::steady_clock::now() < until)
+  auto done = [&] {
+    const BridgeCounts now = bridge.counts();
+    return now.accepted + now.rejected >= sent && now.predictions >= layers_sent;
+  };
+  while (!done() && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   bridge.finish();
   const long rss_after_kib = rss_kib();
