@@ -114,6 +114,17 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     throw std::invalid_argument("window settings: capacity = " + std::to_string(s.capacity) +
                                 " is outside 100 .. 1000000");
   if (s.measure_mm / s.bin_mm > 4096) throw std::invalid_argument("window settings: more than 4096 bins");
+  // The bins start at the drop line when the warm-up ends, which trails the blade's front face by
+  // the blade, the active and the frozen stretch. If warm-up + measure travel does not get past
+  // that lag, every measured grain was laid before the pass began, on bed the blade never
+  // covered: the window would report a porosity near 1 as if it were an answer
+  // (docs/accuracy.md, "Where the window measures").
+  const double lag_mm = sand.blade_thickness_mm + s.active_behind_mm + s.frozen_behind_mm;
+  if (!(s.warmup_mm + s.measure_mm > lag_mm))
+    throw std::invalid_argument("window settings: warmup_mm + measure_mm = " + std::to_string(s.warmup_mm + s.measure_mm) +
+                                " mm does not reach past the drop line, " + std::to_string(lag_mm) +
+                                " mm behind the blade's front (blade + active_behind_mm + frozen_behind_mm): "
+                                "nothing measured would have been laid by the pass");
 
   const std::size_t n = std::size_t(s.capacity);
   for (auto* a : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &wx_, &wy_, &wz_, &fx_, &fy_, &fz_, &tx_, &ty_, &tz_, &radius_,

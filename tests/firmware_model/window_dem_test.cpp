@@ -84,6 +84,11 @@ TEST_CASE("Window settings that cannot work are refused at construction", "[wind
   s = quick_settings();
   s.step_fraction = 0.8;
   REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("step_fraction"));
+  // Warm-up + measure (1 + 1 mm) not past the drop line (0.3 + 3.0 + 0.4 mm behind the blade's
+  // front): it measured only bed laid before the pass and answered ~0.99 before this check.
+  s = quick_settings();
+  s.active_behind_mm = 3.0;
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("does not reach past the drop line"));
 }
 
 TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
