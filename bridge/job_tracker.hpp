@@ -86,8 +86,7 @@ class JobTracker {
   recoat_msgs::lcmt_layer_command open_start_;
   std::vector<Setpoint> stretches_;  // the open pass's stretches (first at PASS_START), <= kMaxSegments
 
-  bool have_speed_ = false;
-  std::string setpoint_job_;         // the job the set-points in force came with
+  bool have_speed_ = false;          // a speed set-point has come (set-points outlast jobs, as a machine's do)
   Setpoint current_;                 // the set-points in force
 };
 

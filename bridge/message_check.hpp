@@ -33,9 +33,9 @@ enum class RejectReason : std::uint8_t {
   out_of_order_layer,  // a layer older than the last one passed
   skipped_layer,       // a layer after a gap (the layers between are missing)
   pass_not_open,       // a PASS_END without its PASS_START
-  too_many_setpoints,  // more distinct stretches in one pass than the model takes (kMaxSegments)
+  too_many_setpoints,  // more distinct stretches in one pass than the model takes (kMaxSegments); keep last
 };
-inline constexpr int kRejectReasonCount = 13;
+inline constexpr int kRejectReasonCount = static_cast<int>(RejectReason::too_many_setpoints) + 1;
 
 const char* reject_reason_name(RejectReason reason);
 

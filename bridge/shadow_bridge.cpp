@@ -90,12 +90,15 @@ void ShadowBridge::push_log(LogRecord record, bool essential) {
   work_ready_.notify_all();
 }
 
+void ShadowBridge::log_event(std::int64_t received_utime, std::string_view channel, const CheckedMessage* about,
+                             std::string kind, std::string reason, std::string detail, bool essential) {
+  push_log(EventRecord{received_utime, std::string(channel), std::move(kind), std::move(reason), std::move(detail),
+                       about ? about->job_id : std::string(), about ? about->layer : -1},
+           essential);
+}
+
 void ShadowBridge::note(std::int64_t received_utime, std::string kind, std::string detail) {
-  EventRecord e;
-  e.received_utime = received_utime;
-  e.kind = std::move(kind);
-  e.detail = std::move(detail);
-  push_log(std::move(e), true);
+  log_event(received_utime, {}, nullptr, std::move(kind), {}, std::move(detail), true);
 }
 
 void ShadowBridge::reject(const CheckedMessage& checked, std::string_view channel, RejectReason reason,
@@ -105,15 +108,7 @@ void ShadowBridge::reject(const CheckedMessage& checked, std::string_view channe
     ++counts_.rejected;
     ++counts_.rejected_by_reason[static_cast<int>(reason)];
   }
-  EventRecord e;
-  e.received_utime = received_utime;
-  e.channel = std::string(channel);
-  e.kind = "rejected";
-  e.reason = reject_reason_name(reason);
-  e.detail = detail;
-  e.job_id = checked.job_id;
-  e.layer = checked.layer;
-  push_log(std::move(e));
+  log_event(received_utime, channel, &checked, "rejected", reject_reason_name(reason), detail, false);
 }
 
 void ShadowBridge::handle(std::string_view channel, const void* data, std::size_t size, std::int64_t received_utime) {
@@ -124,16 +119,7 @@ void ShadowBridge::handle(std::string_view channel, const void* data, std::size_
     reject(checked, channel, checked.reason, checked.detail, received_utime);
   } else {
     Decision d = tracker_.take(checked.message);
-    for (auto& n : d.notes) {
-      EventRecord e;
-      e.received_utime = received_utime;
-      e.channel = std::string(channel);
-      e.kind = n.kind;
-      e.detail = std::move(n.detail);
-      e.job_id = checked.job_id;
-      e.layer = checked.layer;
-      push_log(std::move(e), true);
-    }
+    for (auto& n : d.notes) log_event(received_utime, channel, &checked, std::move(n.kind), {}, std::move(n.detail), true);
     if (!d.accepted) {
       reject(checked, channel, d.reason, d.detail, received_utime);
     } else {
@@ -157,16 +143,10 @@ void ShadowBridge::handle(std::string_view channel, const void* data, std::size_
         } else {
           ++counts_.dropped_layers;
           lock.unlock();
-          EventRecord e;
-          e.received_utime = received_utime;
-          e.channel = std::string(channel);
-          e.kind = "dropped";
-          e.reason = "prediction_queue_full";
-          e.detail = "layer " + std::to_string(checked.layer) + " of job " + checked.job_id + " not predicted: " +
-                     std::to_string(settings_.prediction_queue_capacity) + " layers already wait for the model";
-          e.job_id = checked.job_id;
-          e.layer = checked.layer;
-          push_log(std::move(e), true);
+          log_event(received_utime, channel, &checked, "dropped", "prediction_queue_full",
+                    "layer " + std::to_string(checked.layer) + " of job " + checked.job_id + " not predicted: " +
+                        std::to_string(settings_.prediction_queue_capacity) + " layers already wait for the model",
+                    true);
         }
       }
     }

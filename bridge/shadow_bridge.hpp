@@ -107,6 +107,9 @@ class ShadowBridge {
   };
 
   void push_log(LogRecord record, bool essential = false);
+  // An event row; `about` (may be null) gives its job and layer.
+  void log_event(std::int64_t received_utime, std::string_view channel, const CheckedMessage* about, std::string kind,
+                 std::string reason, std::string detail, bool essential);
   void reject(const CheckedMessage& checked, std::string_view channel, RejectReason reason,
               const std::string& detail, std::int64_t received_utime);
   void prediction_loop();

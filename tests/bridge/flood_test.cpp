@@ -22,6 +22,7 @@
 #include "bridge/shadow_publisher.hpp"
 #include "firmware_model/realtime_predictor.hpp"
 #include "tests/bridge/printer_messages.hpp"
+#include "tests/bridge/temp_dir.hpp"
 
 using namespace recoat;
 using namespace recoat::bridge;
@@ -43,24 +44,16 @@ long rss_kib() {
   return 0;
 }
 
-template <typename M>
-void send(lcm::LCM& lcm, std::string_view channel, const M& m) {
-  auto bytes = encode(m);
-  lcm.publish(std::string(channel), bytes.data(), static_cast<unsigned>(bytes.size()));
-}
-
 }  // namespace
 
 TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every valid layer predicted",
           "[bridge][flood]") {
-  const auto dir = std::filesystem::temp_directory_path() / ("recoat_bridge_flood_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  TempDir dir("recoat_bridge_flood");
 
   lcm::LCM lcm("memq://");
   REQUIRE(lcm.good());
   firmware::RealtimePredictor predictor({}, firmware::Calibration{});
-  JobLog log((dir / "flood.db").string());
+  JobLog log(dir.file("flood.db"));
   ShadowPublisher publisher(lcm);
   ShadowBridge bridge(predictor, &log, &publisher, BridgeSettings{});
   LiveSettings live;
@@ -145,5 +138,4 @@ TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every v
   // Bounded memory: the queues are bounded and the log keeps up; 64 MiB is far above what
   // 100,000 handled messages need (the log queue at its capacity would be ~40 MiB).
   CHECK(rss_after_kib - rss_before_kib < 64 * 1024);
-  std::filesystem::remove_all(dir);
 }

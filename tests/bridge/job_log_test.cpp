@@ -9,6 +9,7 @@
 // The tables are checked with SQLite's own C API as well as through JobLog's readers: the
 // schema documented in docs/database.md is what outside tools (the sqlite3 shell) see.
 #include "bridge/job_log.hpp"
+#include "tests/bridge/temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 #include <sqlite3.h>
@@ -41,25 +42,7 @@ using bridge::LogRecord;
 
 namespace {
 
-// A fresh directory under the system's temporary directory, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    dir_ = fs::temp_directory_path() /
-           ("recoat_job_log_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  fs::path dir_;
-};
+using bridge::test::TempDir;
 
 // A second connection straight through SQLite, to see the tables as the sqlite3 shell would.
 class RawDb {

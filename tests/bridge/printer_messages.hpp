@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <lcm/lcm-cpp.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <recoat_msgs/lcmt_layer_command.hpp>
@@ -18,6 +20,13 @@ std::vector<std::uint8_t> encode(const Message& m) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
   m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   return bytes;
+}
+
+// Publishes an encoded message on `channel`, as a controller would.
+template <typename Message>
+void send(lcm::LCM& lcm, std::string_view channel, const Message& m) {
+  auto bytes = encode(m);
+  lcm.publish(std::string(channel), bytes.data(), static_cast<unsigned>(bytes.size()));
 }
 
 inline recoat_msgs::lcmt_recoater_speed speed(const std::string& job, int layer, double speed_mm_s, std::int64_t utime) {

@@ -24,6 +24,7 @@
 #include "bridge/shadow_publisher.hpp"
 #include "firmware_model/realtime_predictor.hpp"
 #include "tests/bridge/printer_messages.hpp"
+#include "tests/bridge/temp_dir.hpp"
 
 using namespace recoat;
 using namespace recoat::bridge;
@@ -31,11 +32,15 @@ using namespace recoat::bridge::test;
 
 namespace {
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("recoat_bridge_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+// One whole layer, handed to the bridge directly (no LCM): its speed set-point, PASS_START at
+// t and PASS_END a second later.
+void feed_layer(ShadowBridge& bridge, const std::string& job, int layer, std::int64_t t) {
+  auto s = encode(speed(job, layer, 160, t));
+  bridge.handle(kSpeedChannel, s.data(), s.size(), t);
+  auto a = encode(pass_start(job, layer, t));
+  bridge.handle(kLayerChannel, a.data(), a.size(), t);
+  auto b = encode(pass_end(job, layer, t + 1'000'000));
+  bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
 }
 
 // Counts every message on the LCM instance, by channel (it runs on the loop's thread).
@@ -60,12 +65,6 @@ struct Listener {
   }
 };
 
-template <typename M>
-void send(lcm::LCM& lcm, std::string_view channel, const M& m) {
-  auto bytes = encode(m);
-  lcm.publish(std::string(channel), bytes.data(), static_cast<unsigned>(bytes.size()));
-}
-
 bool wait_for(const std::function<bool()>& done, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < until) {
@@ -82,14 +81,14 @@ firmware::RealtimePredictor window_predictor() { return firmware::RealtimePredic
 TEST_CASE("Over memq:// each layer is predicted at window_dem fidelity, published and logged; bad messages are "
           "rejected with their reasons; nothing is published on a printer channel",
           "[bridge][shadow_bridge]") {
-  const auto dir = fresh_dir("memq");
+  TempDir dir("recoat_bridge_memq");
   lcm::LCM lcm("memq://");
   REQUIRE(lcm.good());
   Listener listener;
   lcm.subscribe(".*", &Listener::on_message, &listener);
 
   auto predictor = window_predictor();
-  JobLog log((dir / "bridge.db").string());
+  JobLog log(dir.file("bridge.db"));
   ShadowPublisher publisher(lcm);
   BridgeSettings settings;
   settings.deadline_s = 30;  // fidelity is checked here, not speed: a busy machine must not cut a layer short
@@ -175,25 +174,17 @@ TEST_CASE("Over memq:// each layer is predicted at window_dem fidelity, publishe
   const auto events = log.event_counts(job);
   CHECK(events.at("not_finite") == 1);
   CHECK(events.at("duplicate_layer") == 1);
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("A read-only log is reported in the status and the bridge goes on predicting", "[bridge][shadow_bridge]") {
-  const auto dir = fresh_dir("readonly");
-  const std::string path = (dir / "ro.db").string();
+  TempDir dir("recoat_bridge_readonly");
+  const std::string path = dir.file("ro.db");
   { JobLog create(path); }
   JobLog log(read_only_uri(path));
   auto predictor = window_predictor();
   ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
   const std::int64_t t = wall_utime();
-  for (int layer = 0; layer < 2; ++layer) {
-    auto s = encode(speed("ro", layer, 160, t));
-    bridge.handle(kSpeedChannel, s.data(), s.size(), t);
-    auto a = encode(pass_start("ro", layer, t));
-    bridge.handle(kLayerChannel, a.data(), a.size(), t);
-    auto b = encode(pass_end("ro", layer, t + 1'000'000));
-    bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
-  }
+  for (int layer = 0; layer < 2; ++layer) feed_layer(bridge, "ro", layer, t);
   bridge.finish();
   REQUIRE(wait_for([&] { return !bridge.log_health().empty(); }, 10));
   CHECK(bridge.counts().predictions == 2);
@@ -201,12 +192,11 @@ TEST_CASE("A read-only log is reported in the status and the bridge goes on pred
   const auto status = bridge.status(wall_utime());
   CHECK(status.health == "degraded");
   CHECK_THAT(status.detail, Catch::Contains("read-only"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("A full disk is reported, the layers wait, and are written once there is room", "[bridge][shadow_bridge]") {
-  const auto dir = fresh_dir("full");
-  JobLog log((dir / "full.db").string());
+  TempDir dir("recoat_bridge_full");
+  JobLog log(dir.file("full.db"));
   log.set_max_page_count_for_test(1);  // no room for anything new
   auto predictor = window_predictor();
   ShadowBridge bridge(predictor, &log, nullptr, BridgeSettings{});
@@ -214,12 +204,7 @@ TEST_CASE("A full disk is reported, the layers wait, and are written once there 
   // More events than the pages the file has free (SQLite fills partly used pages first).
   const std::uint8_t garbage[] = {9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9};
   for (int i = 0; i < 3000; ++i) bridge.handle(kSpeedChannel, garbage, sizeof garbage, t);
-  auto s = encode(speed("full", 0, 160, t));
-  bridge.handle(kSpeedChannel, s.data(), s.size(), t);
-  auto a = encode(pass_start("full", 0, t));
-  bridge.handle(kLayerChannel, a.data(), a.size(), t);
-  auto b = encode(pass_end("full", 0, t + 1'000'000));
-  bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
+  feed_layer(bridge, "full", 0, t);
   REQUIRE(wait_for([&] { return bridge.counts().predictions == 1 && !bridge.log_health().empty(); }, 30));
   CHECK_THAT(bridge.status(wall_utime()).detail, Catch::Contains("full"));
   CHECK(bridge.counts().committed_layers == 0);
@@ -228,22 +213,16 @@ TEST_CASE("A full disk is reported, the layers wait, and are written once there 
   CHECK(bridge.log_health().empty());
   CHECK(log.progress("full")->last_layer == 0);
   CHECK(bridge.counts().dropped_records == 0);  // kept while the disk was full, none lost
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("A layer the log already holds is refused by the log alone; the rest of its batch is written",
           "[bridge][shadow_bridge]") {
-  const auto dir = fresh_dir("lasting");
-  const std::string path = (dir / "lasting.db").string();
+  TempDir dir("recoat_bridge_lasting");
+  const std::string path = dir.file("lasting.db");
   auto predictor = window_predictor();
   const std::int64_t t = wall_utime();
   auto feed_layer0 = [&](ShadowBridge& bridge, const std::string& job) {
-    auto s = encode(speed(job, 0, 160, t));
-    bridge.handle(kSpeedChannel, s.data(), s.size(), t);
-    auto a = encode(pass_start(job, 0, t));
-    bridge.handle(kLayerChannel, a.data(), a.size(), t);
-    auto b = encode(pass_end(job, 0, t + 1'000'000));
-    bridge.handle(kLayerChannel, b.data(), b.size(), t + 1'000'000);
+    feed_layer(bridge, job, 0, t);
     bridge.finish();
   };
   {
@@ -263,5 +242,4 @@ TEST_CASE("A layer the log already holds is refused by the log alone; the rest o
   CHECK(log.layers("job-A").size() == 1);
   // The speed set-point and the pass messages of the refused layer's batch are in the log.
   CHECK(log.event_counts("").count("log_refused") == 1);
-  std::filesystem::remove_all(dir);
 }
