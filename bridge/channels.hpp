@@ -8,11 +8,15 @@
 
 namespace recoat::bridge {
 
-inline constexpr std::string_view kSpeedChannel = "RECOATER_SPEED";           // printer -> bridge
-inline constexpr std::string_view kVibrationChannel = "RECOATER_VIBRATION";   // printer -> bridge
-inline constexpr std::string_view kLayerChannel = "LAYER_COMMAND";            // printer -> bridge
-inline constexpr std::string_view kPredictionChannel = "POROSITY_PREDICTION"; // bridge -> anyone
-inline constexpr std::string_view kStatusChannel = "RECOAT_BRIDGE_STATUS";    // bridge -> anyone
+inline constexpr char kSpeedChannel[] = "RECOATER_SPEED";           // printer -> bridge
+inline constexpr char kVibrationChannel[] = "RECOATER_VIBRATION";   // printer -> bridge
+inline constexpr char kLayerChannel[] = "LAYER_COMMAND";            // printer -> bridge
+inline constexpr char kPredictionChannel[] = "POROSITY_PREDICTION"; // bridge -> anyone
+inline constexpr char kStatusChannel[] = "RECOAT_BRIDGE_STATUS";    // bridge -> anyone
+
+// The LCM URL the bridge and the demo printer use unless told otherwise: ttl=0, so nothing
+// leaves the machine (TOOLCHAIN.md, network hygiene).
+inline constexpr char kDefaultLcmUrl[] = "udpm://239.255.76.67:7667?ttl=0";
 
 inline constexpr std::array<std::string_view, 3> kPrinterChannels = {kSpeedChannel, kVibrationChannel,
                                                                      kLayerChannel};

@@ -8,6 +8,13 @@
 
 namespace recoat::bridge {
 
+bool job_id_ok(std::string_view id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (unsigned char c : id)
+    if (c < 0x21 || c > 0x7e) return false;  // printable ASCII, no spaces: it names files and rows
+  return true;
+}
+
 const char* reject_reason_name(RejectReason reason) {
   switch (reason) {
     case RejectReason::undecodable: return "undecodable";
@@ -58,13 +65,6 @@ struct FieldCheck {
     out.detail = std::move(detail);
   }
 };
-
-bool job_id_ok(const std::string& id) {
-  if (id.empty() || id.size() > 64) return false;
-  for (unsigned char c : id)
-    if (c < 0x21 || c > 0x7e) return false;  // printable ASCII, no spaces: it names files and rows
-  return true;
-}
 
 template <typename Message>
 bool decode_into(const void* data, std::size_t size, Message& message) {

@@ -39,6 +39,10 @@ inline constexpr int kRejectReasonCount = static_cast<int>(RejectReason::too_man
 
 const char* reject_reason_name(RejectReason reason);
 
+// A job id the bridge takes: 1 to 64 printable ASCII characters, no spaces (it names rows and
+// chart files). What a sender (the demo printer) must also keep to.
+bool job_id_ok(std::string_view id);
+
 using PrinterMessage = std::variant<recoat_msgs::lcmt_recoater_speed, recoat_msgs::lcmt_recoater_vibration,
                                     recoat_msgs::lcmt_layer_command>;
 

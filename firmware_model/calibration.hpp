@@ -8,6 +8,7 @@
 
 #include "firmware_model/predictor.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -46,6 +47,14 @@ struct Calibration {
 
   int points = 0;                 // full-engine points the fit used
   std::uint64_t settings_hash = 0;  // the WindowSettings the window map was fitted for
+
+  // The window's raw porosity as the predictor answers it: mapped when calibrated, kept within
+  // [0, 1]. The one place the map is applied (predictor, calibrate's held-out check, the fit's
+  // report), so what is validated is what is answered.
+  double map_window(double raw) const {
+    return valid ? std::clamp(window_offset + window_scale * raw, 0.0, 1.0) : std::clamp(raw, 0.0, 1.0);
+  }
+  double window_scale_or_one() const { return valid ? window_scale : 1.0; }
 };
 
 }  // namespace recoat::firmware

@@ -80,15 +80,15 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       cal.window_residual_sd = sd;
     }
   }
+  cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
   if (report) {
     report->window_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (int i = 0; i < n; ++i) {
       report->window_raw.push_back(best_raw(i));
-      report->window_mapped.push_back(cal.window_offset + cal.window_scale * best_raw(i));
+      report->window_mapped.push_back(cal.map_window(best_raw(i)));
       report->fitted.push_back(A.row(i).dot(c));
     }
   }
-  cal.valid = true;
   return cal;
 }
 

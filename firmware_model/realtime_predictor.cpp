@@ -126,14 +126,12 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   if (r.error != PredictError::none) return fall_back("window DEM failed (diverged)");
   if (r.bins == 0) return fall_back("deadline reached before the window measured a bin");
 
-  const double scale = calibration_.valid ? calibration_.window_scale : 1.0;
-  const double offset = calibration_.valid ? calibration_.window_offset : 0.0;
-  p.porosity = std::clamp(offset + scale * r.porosity, 0.0, 1.0);
-  const double se = std::abs(scale) * r.porosity_se;
+  p.porosity = calibration_.map_window(r.porosity);
+  const double se = std::abs(calibration_.window_scale_or_one()) * r.porosity_se;
   p.porosity_sd = std::sqrt(se * se + (calibration_.valid ? calibration_.window_residual_sd * calibration_.window_residual_sd : 0.0));
   std::array<double, kMaxSegments> seg{};
   for (int s = 0; s < c.segment_count; ++s)
-    seg[s] = r.segment_bins[s] > 0 ? std::clamp(offset + scale * r.segment_porosity[s], 0.0, 1.0) : p.porosity;
+    seg[s] = r.segment_bins[s] > 0 ? calibration_.map_window(r.segment_porosity[s]) : p.porosity;
   fill_profile(c, seg, p);
   p.fidelity = Fidelity::window_dem;
   if (r.stopped_at_deadline)

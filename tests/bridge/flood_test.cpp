@@ -23,6 +23,7 @@
 #include "firmware_model/realtime_predictor.hpp"
 #include "tests/bridge/printer_messages.hpp"
 #include "tests/bridge/temp_dir.hpp"
+#include "tools/recoat/percentile.hpp"
 
 using namespace recoat;
 using namespace recoat::bridge;
@@ -118,9 +119,7 @@ TEST_CASE("A flood of 10,000 messages a second for 10 s: bounded memory, every v
   const BridgeCounts c = bridge.counts();
   const auto status = bridge.status(wall_utime());
   const auto handling = bridge.handling_times_s();
-  std::vector<double> sorted = handling;
-  std::sort(sorted.begin(), sorted.end());
-  const double p99_s = sorted.empty() ? 0 : sorted[static_cast<std::size_t>(0.99 * (sorted.size() - 1))];
+  const double p99_s = recoat::cli::percentile(handling, 0.99);
   std::printf("flood: %ld messages in %.2f s; accepted %lld, rejected %lld, predictions %lld of %d layers, "
               "dropped %lld; RSS %ld -> %ld KiB; handling p99 %.1f us over %zu messages\n",
               sent, publish_s, (long long)c.accepted, (long long)c.rejected, (long long)c.predictions, layers_sent,

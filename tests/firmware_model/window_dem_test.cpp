@@ -111,7 +111,10 @@ TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
     REQUIRE(r.error == PredictError::none);
     REQUIRE(r.bins > 0);
     REQUIRE(r.porosity > 0.0);
-    REQUIRE(r.porosity <= 1.0);
+    // Grains in the layer (an empty slab reads 1), except in a slab a third of a grain thick,
+    // which the blade may leave empty: there, stable and within [0, 1] is what can be asked.
+    if (k.c.thickness_mm > 0.1) REQUIRE(r.porosity < 1.0);
+    else REQUIRE(r.porosity <= 1.0);
   }
 }
 

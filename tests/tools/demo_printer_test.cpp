@@ -278,15 +278,22 @@ TEST_CASE("demo job: the speed, vibration, thickness and sand changes sit where 
   }
   // The mid-pass changes: a RECOATER_SPEED between PASS_START and PASS_END, at the blade's 90 mm.
   std::map<int, double> mid_pass;
+  std::map<int, std::int64_t> mid_pass_after_start_us;
   for (const DemoEvent& e : events) {
     if (e.channel != kSpeedChannel) continue;
     const std::int64_t start = layer_event(events, e.layer, kPassStart).offset_us;
     const std::int64_t end = layer_event(events, e.layer, kPassEnd).offset_us;
-    if (e.offset_us > start && e.offset_us < end) mid_pass[e.layer] = as<lcmt_recoater_speed>(e).speed_mm_s;
+    if (e.offset_us > start && e.offset_us < end) {
+      mid_pass[e.layer] = as<lcmt_recoater_speed>(e).speed_mm_s;
+      mid_pass_after_start_us[e.layer] = e.offset_us - start;
+    }
   }
   CHECK(mid_pass == std::map<int, double>{{10, 120.0}, {50, 160.0}});
-  CHECK(layer_event(events, 10, kPassStart).offset_us + std::llround(90.0 / 160 * 1e6) ==
-        10 * 6000000LL + 500000 + 562500);
+  // The change goes out when the blade reaches 90 mm at the pass's first speed: 90 / 160 s into
+  // layer 10's pass, 90 / 200 s into layer 50's.
+  CHECK(mid_pass_after_start_us[10] == std::llround(90.0 / 160 * 1e6));
+  CHECK(mid_pass_after_start_us[50] == std::llround(90.0 / 200 * 1e6));
+  CHECK(layer_event(events, 10, kPassStart).offset_us == 10 * 6000000LL + 500000);
 }
 
 TEST_CASE("demo job: a shorter job keeps the shape, scaled to its layers", "[demo_printer]") {

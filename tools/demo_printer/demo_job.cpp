@@ -1,6 +1,8 @@
 // The demo job from its recipe (demo_job.hpp): each layer's plan, then its messages in order.
 #include "tools/demo_printer/demo_job.hpp"
 
+#include "bridge/message_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -100,10 +102,9 @@ double minimum_layer_cycle_s(int layers) {
 std::vector<DemoEvent> make_demo_job(const DemoJobOptions& o) {
   if (o.layers < 1 || o.layers > 100000)
     throw std::invalid_argument("--layers " + std::to_string(o.layers) + ": expected 1 .. 100000");
-  if (o.job_id.empty()) throw std::invalid_argument("--job: the job id must not be empty");
-  if (o.job_id.size() > 255)
-    throw std::invalid_argument("--job: the job id is " + std::to_string(o.job_id.size()) +
-                                " characters long, at most 255");
+  if (!bridge::job_id_ok(o.job_id))
+    throw std::invalid_argument("--job '" + o.job_id + "': a job id is 1 to 64 printable ASCII characters without "
+                                "spaces, as the bridge takes them (bridge/message_check.hpp)");
   if (o.start_utime < 0)
     throw std::invalid_argument("--start-utime " + std::to_string(o.start_utime) + ": must be >= 0");
   const std::vector<LayerPlan> plan = plan_layers(o.layers);

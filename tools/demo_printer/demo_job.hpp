@@ -16,6 +16,8 @@
 #include <recoat_msgs/lcmt_recoater_speed.hpp>
 #include <recoat_msgs/lcmt_recoater_vibration.hpp>
 
+#include "bridge/channels.hpp"
+
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -23,10 +25,10 @@
 
 namespace recoat::demo {
 
-// Channel names (ARCHITECTURE.md, "LCM channels"): part of the interface.
-inline constexpr const char* kSpeedChannel = "RECOATER_SPEED";
-inline constexpr const char* kVibrationChannel = "RECOATER_VIBRATION";
-inline constexpr const char* kLayerChannel = "LAYER_COMMAND";
+// The channel names are the bridge's (bridge/channels.hpp): written once.
+using bridge::kLayerChannel;
+using bridge::kSpeedChannel;
+using bridge::kVibrationChannel;
 
 // What a job is asked for. The rest of its content is the recipe below.
 struct DemoJobOptions {

@@ -18,7 +18,7 @@ namespace recoat::demo {
 
 // The default LCM URL: the LCM default group and port, ttl=0 so that nothing leaves the machine
 // (TOOLCHAIN.md, "Network hygiene").
-inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+using bridge::kDefaultLcmUrl;  // bridge/channels.hpp
 
 // Microseconds since the Unix epoch, now (the system clock).
 std::int64_t now_utime();

@@ -18,18 +18,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "tools/recoat/percentile.hpp"
 #include <vector>
 
 namespace recoat::cli {
 namespace {
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  if (v.empty()) return 0;
-  // Nearest rank: the smallest value with at least q of the values at or below it.
-  const std::size_t k = std::size_t(std::ceil(q * double(v.size())));
-  return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
-}
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <thread>
 
+#include "bridge/channels.hpp"
 #include "bridge/live_loop.hpp"
 #include "tools/recoat/bridge_common.hpp"
 #include "tools/recoat/commands.hpp"
@@ -16,7 +17,7 @@ namespace recoat::cli {
 
 void add_bridge_command(CLI::App& app) {
   struct Options {
-    std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+    std::string lcm_url = bridge::kDefaultLcmUrl;
     BridgeOptions bridge;
     double status_period_s = 1.0;
     double run_for_s = 0;
@@ -53,24 +54,9 @@ void add_bridge_command(CLI::App& app) {
       std::string log_problem;
       auto log = open_job_log(opt->bridge.db, log_problem);
       bridge::ShadowPublisher publisher(lcm);
-      const bool print_layers = !opt->quiet;
-      // The line is printed after the layer's transaction committed: what a supervisor (or the
-      // SIGKILL test) reads as "this layer is safe in the log".
-      bridge::ShadowBridge shadow(*predictor, log.get(), &publisher, settings, [print_layers](const bridge::LayerRecord& r) {
-        if (!print_layers) return;
-        const auto& p = r.prediction;
-        std::printf("committed job %s layer %u: porosity %.4f +- %.4f  %s %.3f s  deadline %s\n", r.job_id.c_str(),
-                    r.commands.layer, p.porosity, p.porosity_sd, firmware::fidelity_name(p.fidelity), p.compute_s,
-                    p.deadline_met ? "met" : "MISSED");
-        std::fflush(stdout);
-      });
-      if (!log) {
-        shadow.set_log_unavailable(log_problem);
-        report_error("bridge", "log not writable, predicting without it: " + log_problem);
-      } else if (auto latest = log->latest_job()) {
-        std::fprintf(stderr, "recoat bridge: resuming job %s after layer %d (%s)\n", latest->job_id.c_str(),
-                     latest->last_layer, opt->bridge.db.c_str());
-      }
+      bridge::ShadowBridge shadow(*predictor, log.get(), &publisher, settings,
+                                  committed_layer_printer(!opt->quiet, "committed "));
+      report_log_state("bridge", shadow, log.get(), log_problem, opt->bridge.db);
       bridge::LiveSettings live;
       live.status_period_s = opt->status_period_s;
       bridge::LiveLoop loop(lcm, shadow, publisher, live);

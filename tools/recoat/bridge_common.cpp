@@ -1,16 +1,20 @@
 // Options, model and log shared by `recoat bridge` and `recoat replay` (bridge_common.hpp).
 #include "tools/recoat/bridge_common.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "tools/recoat/commands.hpp"
 #include "tools/recoat/realtime_common.hpp"
 
 namespace recoat::cli {
 
 void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& default_db) {
   o.db = default_db;
-  cmd->add_option("--db", o.db, "the SQLite log (default " + default_db + "; docs/database.md)");
+  cmd->add_option("--db", o.db,
+                  "the SQLite log (default " + (default_db.empty() ? std::string("out/replay/<LOG stem>.db") : default_db) +
+                      "; docs/database.md)");
   cmd->add_option("--calibration", o.calibration, "calibration file (default: the shipped one)");
   cmd->add_flag("--no-calibration", o.no_calibration, "the window DEM's raw porosity, no fitted tier");
   cmd->add_option("--deadline", o.deadline_s, "seconds the model may take per layer (default 2)");
@@ -36,6 +40,28 @@ std::unique_ptr<firmware::RealtimePredictor> bridge_predictor(const BridgeOption
   firmware::Calibration cal;
   if (!o.no_calibration) cal = load_calibration(o.calibration, settings);
   return std::make_unique<firmware::RealtimePredictor>(settings, cal);
+}
+
+std::function<void(const bridge::LayerRecord&)> committed_layer_printer(bool enabled, std::string prefix) {
+  if (!enabled) return {};
+  return [prefix = std::move(prefix)](const bridge::LayerRecord& r) {
+    const auto& p = r.prediction;
+    std::printf("%sjob %s layer %3u: porosity %.4f +- %.4f  %-10s %.3f s  deadline %s\n", prefix.c_str(),
+                r.job_id.c_str(), r.commands.layer, p.porosity, p.porosity_sd, firmware::fidelity_name(p.fidelity),
+                p.compute_s, p.deadline_met ? "met" : "MISSED");
+    std::fflush(stdout);
+  };
+}
+
+void report_log_state(const std::string& command, bridge::ShadowBridge& bridge, bridge::JobLog* log,
+                      const std::string& why, const std::string& db) {
+  if (!log) {
+    bridge.set_log_unavailable(why);
+    report_error(command, "log not writable, predicting without it: " + why);
+  } else if (auto latest = log->latest_job()) {
+    std::fprintf(stderr, "recoat %s: %s already holds job %s up to layer %d; resuming after it (a new --db starts afresh)\n",
+                 command.c_str(), db.c_str(), latest->job_id.c_str(), latest->last_layer);
+  }
 }
 
 std::unique_ptr<bridge::JobLog> open_job_log(const std::string& path, std::string& why) {

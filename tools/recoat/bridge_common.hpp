@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -28,6 +29,16 @@ bridge::BridgeSettings bridge_settings(const BridgeOptions& o);
 
 // The real-time predictor the bridge asks (window DEM with its ladder, calibrated).
 std::unique_ptr<firmware::RealtimePredictor> bridge_predictor(const BridgeOptions& o);
+
+// The line printed per layer once its transaction has committed: what a supervisor (or the
+// SIGKILL test) reads as "this layer is safe in the log". `prefix` leads it ("committed " for
+// the daemon). Null when `enabled` is false.
+std::function<void(const bridge::LayerRecord&)> committed_layer_printer(bool enabled, std::string prefix);
+
+// Tells `bridge` and the user what state the log is in: unavailable (`why`; the bridge reports it
+// as degraded and goes on predicting) or holding a job the bridge resumes.
+void report_log_state(const std::string& command, bridge::ShadowBridge& bridge, bridge::JobLog* log,
+                      const std::string& why, const std::string& db);
 
 // Opens the log (creating its folder). On failure returns null and sets `why`: the bridge then
 // runs without a log and reports it in its status (a read-only disk must not stop predictions).

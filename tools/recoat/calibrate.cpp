@@ -313,7 +313,7 @@ int run_calibrate(const CalibrateOptions& opt) {
         throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label +
                                  "' failed: " + firmware::predict_error_name(w.error));
       const firmware::Prediction f = predictor.predict_fitted(d.point.commands);
-      validation_rows.push_back({&d, w.porosity, cal.window_offset + cal.window_scale * w.porosity, f.porosity});
+      validation_rows.push_back({&d, w.porosity, cal.map_window(w.porosity), f.porosity});
     }
 
   sim::CalibrationRecord record;

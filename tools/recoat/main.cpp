@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the reason; --help is success, anything else is bad input: status 2 for every
+    // subcommand (docs/cli.md), not CLI11's own codes (105, 106, ...).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   return recoat::cli::exit_code();
 }

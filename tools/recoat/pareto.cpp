@@ -61,7 +61,9 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window softer (E x 0.03)", [](auto& s) { s.stiffness_factor = 0.03; });
   with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
-  with("window short (1 mm measured)", [](auto& s) { s.measure_mm = 1.0; s.warmup_mm = 0.5; });
+  // 1 mm of warm-up as the default: with 0.5 mm, warm-up + measure did not reach past the drop
+  // line and measured only bed laid before the pass (refused since; docs/accuracy.md).
+  with("window short (1 mm measured)", [](auto& s) { s.measure_mm = 1.0; });
   with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window no shape stand-in (silica mu_r 0.05)", [](auto&) {}, 0.05);

@@ -68,14 +68,23 @@ void add_predict_command(CLI::App& app) {
         firmware::Calibration cal;
         if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
         firmware::RealtimePredictor rt(settings, cal);
-        if (c.substrate == firmware::Substrate::previous_layer) {
-          // The layer below is this predictor's own: lay it first with the same commands.
+        if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
+          // The layer below is this predictor's own: lay it first with the same commands (the
+          // fitted tier has no substrate, so it needs none).
           firmware::LayerCommands below = c;
           below.substrate = firmware::Substrate::rough_floor;
-          rt.predict(below, 1e9);
+          const firmware::Prediction laid = rt.predict(below, 1e9);
+          if (laid.error != firmware::PredictError::none)
+            throw std::runtime_error(std::string("laying the layer below failed: ") +
+                                     firmware::predict_error_name(laid.error) + " (" + laid.message.data() + ")");
           c.layer = 1;
         }
-        p = opt->model == "fitted" ? rt.predict_fitted(c) : rt.predict(c, opt->deadline_s);
+        if (opt->model == "fitted") {
+          p = rt.predict_fitted(c);
+          p.deadline_met = p.compute_s <= opt->deadline_s;  // the fast tier on its own has no ladder to say so
+        } else {
+          p = rt.predict(c, opt->deadline_s);
+        }
         j["calibration"] = opt->no_calibration ? nlohmann::json(nullptr)
                                                : nlohmann::json(opt->calibration.empty() ? shipped_calibration_path()
                                                                                          : opt->calibration);

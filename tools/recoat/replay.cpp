@@ -11,19 +11,11 @@
 #include "bridge/replay.hpp"
 #include "tools/recoat/bridge_common.hpp"
 #include "tools/recoat/commands.hpp"
+#include "tools/recoat/percentile.hpp"
+#include "tools/recoat/realtime_common.hpp"
 
 namespace recoat::cli {
 
-namespace {
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
-}
-
-}  // namespace
 
 void add_replay_command(CLI::App& app) {
   struct Options {
@@ -37,7 +29,7 @@ void add_replay_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("replay", "replay a logged print job (an LCM log) through the bridge");
   cmd->add_option("LOG", opt->log, "the LCM log file (as lcm-logger writes it)")->required();
-  add_bridge_options(cmd, opt->bridge, "out/replay/<LOG stem>.db");
+  add_bridge_options(cmd, opt->bridge, "");  // "" = out/replay/<LOG stem>.db
   cmd->add_option("--pace", opt->pace, "0: as fast as possible (default); 1: recorded pace; 10: ten times faster");
   cmd->add_option("--lcm", opt->lcm_url, "also publish predictions on this LCM URL (default: none)");
   cmd->add_flag("--json", opt->json, "print one JSON object");
@@ -55,8 +47,9 @@ void add_replay_command(CLI::App& app) {
     }
     // Nothing may be dropped in a replay: the feeder waits for the model instead.
     settings.wait_when_full = true;
-    std::string db = opt->bridge.db;
-    if (db == "out/replay/<LOG stem>.db") db = "out/replay/" + std::filesystem::path(opt->log).stem().string() + ".db";
+    const std::string db = opt->bridge.db.empty()
+                               ? "out/replay/" + std::filesystem::path(opt->log).stem().string() + ".db"
+                               : opt->bridge.db;
     try {
       auto predictor = bridge_predictor(opt->bridge);
       std::string log_problem;
@@ -68,43 +61,26 @@ void add_replay_command(CLI::App& app) {
         if (!lcm->good()) throw std::invalid_argument("--lcm " + opt->lcm_url + ": LCM could not start on this URL");
         publisher = std::make_unique<bridge::ShadowPublisher>(*lcm);
       }
-      const bool print_layers = !opt->json && !opt->quiet;
       bridge::ShadowBridge shadow(*predictor, log.get(), publisher.get(), settings,
-                                  [print_layers](const bridge::LayerRecord& r) {
-                                    if (!print_layers) return;
-                                    const auto& p = r.prediction;
-                                    std::printf("job %s layer %3u: porosity %.4f +- %.4f  %-10s %.3f s  deadline %s\n",
-                                                r.job_id.c_str(), r.commands.layer, p.porosity, p.porosity_sd,
-                                                firmware::fidelity_name(p.fidelity), p.compute_s,
-                                                p.deadline_met ? "met" : "MISSED");
-                                    std::fflush(stdout);
-                                  });
-      if (!log) {
-        shadow.set_log_unavailable(log_problem);
-        report_error("replay", "log not writable, predicting without it: " + log_problem);
-      } else if (auto latest = log->latest_job()) {
-        std::fprintf(stderr, "recoat replay: %s already holds job %s up to layer %d; resuming after it (a new --db replays from the start)\n",
-                     db.c_str(), latest->job_id.c_str(), latest->last_layer);
-      }
+                                  committed_layer_printer(!opt->json && !opt->quiet, ""));
+      report_log_state("replay", shadow, log.get(), log_problem, db);
       const bridge::ReplayResult r = bridge::replay_log(opt->log, shadow, {opt->pace});
       const bridge::BridgeCounts c = shadow.counts();
       const auto outcomes = shadow.outcomes();
-      const auto handling = shadow.handling_times_s();
+      std::vector<double> handling = shadow.handling_times_s();
+      std::sort(handling.begin(), handling.end());
 
       nlohmann::json j;
       j["log"] = opt->log;
       j["db"] = log ? nlohmann::json(db) : nlohmann::json(nullptr);
       j["log_health"] = shadow.log_health().empty() ? nlohmann::json("ok") : nlohmann::json(shadow.log_health());
       nlohmann::json layers = nlohmann::json::array();
-      for (const auto& o : outcomes)
-        layers.push_back({{"job_id", o.job_id},
-                          {"layer", o.layer},
-                          {"porosity", o.prediction.porosity},
-                          {"porosity_sd", o.prediction.porosity_sd},
-                          {"fidelity", firmware::fidelity_name(o.prediction.fidelity)},
-                          {"deadline_met", o.prediction.deadline_met},
-                          {"compute_s", o.prediction.compute_s},
-                          {"message", o.prediction.message.data()}});
+      for (const auto& o : outcomes) {
+        nlohmann::json layer = prediction_json(o.prediction);  // as `recoat predict` prints it
+        layer["job_id"] = o.job_id;
+        layer["layer"] = o.layer;
+        layers.push_back(std::move(layer));
+      }
       j["layers"] = layers;
       j["accepted"] = c.accepted;
       nlohmann::json rejected = nlohmann::json::object();
@@ -122,9 +98,9 @@ void add_replay_command(CLI::App& app) {
       j["recorded_s"] = r.recorded_s;
       j["wall_s"] = r.wall_s;
       j["speedup"] = r.wall_s > 0 ? r.recorded_s / r.wall_s : 0.0;
-      j["message_handling_p50_s"] = percentile(handling, 0.50);
-      j["message_handling_p99_s"] = percentile(handling, 0.99);
-      j["message_handling_max_s"] = handling.empty() ? 0.0 : *std::max_element(handling.begin(), handling.end());
+      j["message_handling_p50_s"] = percentile_of_sorted(handling, 0.50);
+      j["message_handling_p99_s"] = percentile_of_sorted(handling, 0.99);
+      j["message_handling_max_s"] = percentile_of_sorted(handling, 1.0);
       j["damage"] = r.damage.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.damage);
 
       if (opt->json) {
