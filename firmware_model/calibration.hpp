@@ -18,7 +18,11 @@ namespace recoat::firmware {
 inline constexpr int kCalibrationFormatVersion = 1;
 // Bump when the reduced core's physics or the fitted tier's basis change: a calibration made
 // for another model version describes a different model and is refused.
-inline constexpr int kRealtimeModelVersion = 1;
+//  1: the first window DEM.
+//  2: the window measures the deposit its segment lays (bins from the blade's back face, the
+//     drop line run past them; window_dem.cpp), where 1 measured from the drop line at the
+//     warm-up's end, bed laid before the warm-up.
+inline constexpr int kRealtimeModelVersion = 2;
 
 // Basis of the fitted tier: porosity = sum_k c_k * phi_k(commands).
 inline constexpr int kFitTerms = 6;

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -21,14 +22,21 @@ double residual_sd(const Eigen::VectorXd& residual, int parameters) {
 
 }  // namespace
 
+WindowSettings window_seed_settings(const WindowSettings& settings, int k) {
+  WindowSettings s = settings;
+  s.seed = settings.seed + std::uint64_t(k);
+  return s;
+}
+
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,
                             const SandAndMachine& sand, const std::vector<double>& rolling_candidates,
-                            CalibrationFitReport* report) {
+                            CalibrationFitReport* report, int window_seeds) {
   const int n = int(points.size());
   if (n < kFitTerms + 1)
     throw std::invalid_argument("calibration: " + std::to_string(n) + " points; the fit needs at least " +
                                 std::to_string(kFitTerms + 1));
   if (rolling_candidates.empty()) throw std::invalid_argument("calibration: no rolling friction candidates");
+  if (window_seeds < 1) throw std::invalid_argument("calibration: window_seeds = " + std::to_string(window_seeds) + " (at least 1)");
   Calibration cal;
   cal.points = n;
   cal.settings_hash = settings.hash();
@@ -45,28 +53,36 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   for (int k = 0; k < kFitTerms; ++k) cal.fitted_coefficients[k] = c(k);
   cal.fitted_residual_sd = residual_sd(y - A * c, kFitTerms);
 
-  // The window: for each candidate shape stand-in, raw porosities at every point, then the
-  // linear map that brings them closest to the engine.
-  WindowDem window(sand, settings);
+  // The window: for each candidate shape stand-in, raw porosities at every point and seed, then
+  // the linear map that brings single runs closest to the engine.
+  std::vector<WindowDem> windows;
+  windows.reserve(std::size_t(window_seeds));
+  for (int k = 0; k < window_seeds; ++k) windows.emplace_back(sand, window_seed_settings(settings, k));
+  const int rows = n * window_seeds;
+  Eigen::VectorXd y_runs(rows);
+  for (int i = 0; i < n; ++i) y_runs.segment(i * window_seeds, window_seeds).setConstant(points[i].porosity);
   const auto t0 = std::chrono::steady_clock::now();
   double best = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd best_raw(n);
+  Eigen::VectorXd best_raw(rows);
   if (report) *report = {};
   for (double mu_r : rolling_candidates) {
-    Eigen::VectorXd raw(n);
-    for (int i = 0; i < n; ++i) {
-      window.reset_job();
-      const WindowResult r = window.run(points[i].commands, mu_r, std::chrono::steady_clock::time_point::max());
-      if (r.error != PredictError::none || r.bins == 0)
-        throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + " (" +
-                                 predict_error_name(r.error) + ")");
-      raw(i) = r.porosity;
-    }
-    Eigen::MatrixXd B(n, 2);
+    Eigen::VectorXd raw(rows);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < window_seeds; ++k) {
+        WindowDem& window = windows[std::size_t(k)];
+        window.reset_job();
+        const WindowResult r = window.run(points[i].commands, mu_r, std::chrono::steady_clock::time_point::max());
+        if (r.error != PredictError::none || r.bins == 0)
+          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + ", seed " +
+                                   std::to_string(window_seed_settings(settings, k).seed) + " (" +
+                                   predict_error_name(r.error) + ")");
+        raw(i * window_seeds + k) = r.porosity;
+      }
+    Eigen::MatrixXd B(rows, 2);
     B.col(0).setOnes();
     B.col(1) = raw;
-    const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y);
-    const double sd = residual_sd(y - B * ab, 2);
+    const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y_runs);
+    const double sd = residual_sd(y_runs - B * ab, 2);
     if (report) {
       report->rolling_candidates.push_back(mu_r);
       report->residual_sd.push_back(sd);
@@ -84,8 +100,10 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   if (report) {
     report->window_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (int i = 0; i < n; ++i) {
-      report->window_raw.push_back(best_raw(i));
-      report->window_mapped.push_back(cal.map_window(best_raw(i)));
+      const Eigen::VectorXd runs = best_raw.segment(i * window_seeds, window_seeds);
+      report->window_raw_runs.emplace_back(runs.data(), runs.data() + runs.size());
+      report->window_raw.push_back(runs.mean());
+      report->window_mapped.push_back(cal.map_window(runs.mean()));
       report->fitted.push_back(A.row(i).dot(c));
     }
   }

@@ -22,17 +22,26 @@ struct CalibrationPoint {
 struct CalibrationFitReport {
   // Per candidate silica rolling friction: the residual sd of the window map it gave.
   std::vector<double> rolling_candidates, residual_sd;
-  // Per point: the raw window porosity at the chosen rolling friction, and the mapped one.
+  // Per point, at the chosen rolling friction: each window seed's raw porosity, their mean, the
+  // mean mapped, and the fitted tier.
+  std::vector<std::vector<double>> window_raw_runs;
   std::vector<double> window_raw, window_mapped, fitted;
   double window_seconds = 0;  // wall time of all window runs
 };
 
+// The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The
+// predictor answers with settings.seed alone.
+WindowSettings window_seed_settings(const WindowSettings& settings, int k);
+
 // Fits the fast tier (linear least squares on fit_basis) and the window map: for each candidate
-// silica rolling friction runs the window at every point, fits offset + scale by least squares,
-// and keeps the candidate with the smallest residual. Throws std::invalid_argument for fewer
-// points than fit terms, or a window error (the point is named).
+// silica rolling friction runs the window at every point with `window_seeds` seeds, fits
+// offset + scale by least squares over every (point, seed) run against the point's engine
+// porosity, and keeps the candidate with the smallest residual. A real-time answer is one run
+// of one seed, so this is the map that is best for one run, and its residual sd is one run's
+// error; more seeds only make the fit itself less noisy. Throws std::invalid_argument for fewer
+// points than fit terms or fewer than one seed, or a window error (the point is named).
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,
                             const SandAndMachine& sand, const std::vector<double>& rolling_candidates,
-                            CalibrationFitReport* report = nullptr);
+                            CalibrationFitReport* report = nullptr, int window_seeds = 1);
 
 }  // namespace recoat::firmware

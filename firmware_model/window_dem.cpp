@@ -76,9 +76,7 @@ std::uint64_t WindowSettings::hash() const {
     const unsigned char* b = static_cast<const unsigned char*>(p);
     for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
   };
-  for (double v : {width_mm, feed_height_mm, active_behind_mm, frozen_behind_mm, warmup_mm, measure_mm, bin_mm,
-                   stiffness_factor, step_fraction, particle_scale, prefeed_s})
-    mix(&v, sizeof v);
+  for (const WindowSettingField& f : kWindowSettingFields) mix(&(this->*f.member), sizeof(double));
   mix(&capacity, sizeof capacity);
   mix(&seed, sizeof seed);
   return h;
@@ -114,18 +112,6 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     throw std::invalid_argument("window settings: capacity = " + std::to_string(s.capacity) +
                                 " is outside 100 .. 1000000");
   if (s.measure_mm / s.bin_mm > 4096) throw std::invalid_argument("window settings: more than 4096 bins");
-  // The bins start at the drop line when the warm-up ends, which trails the blade's front face by
-  // the blade, the active and the frozen stretch. If warm-up + measure travel does not get past
-  // that lag, every measured grain was laid before the pass began, on bed the blade never
-  // covered: the window would report a porosity near 1 as if it were an answer
-  // (docs/accuracy.md, "Where the window measures").
-  const double lag_mm = sand.blade_thickness_mm + s.active_behind_mm + s.frozen_behind_mm;
-  if (!(s.warmup_mm + s.measure_mm > lag_mm))
-    throw std::invalid_argument("window settings: warmup_mm + measure_mm = " + std::to_string(s.warmup_mm + s.measure_mm) +
-                                " mm does not reach past the drop line, " + std::to_string(lag_mm) +
-                                " mm behind the blade's front (blade + active_behind_mm + frozen_behind_mm): "
-                                "nothing measured would have been laid by the pass");
-
   const std::size_t n = std::size_t(s.capacity);
   for (auto* a : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &wx_, &wy_, &wz_, &fx_, &fy_, &fz_, &tx_, &ty_, &tz_, &radius_,
                   &inv_mass_, &inv_inertia_})
@@ -605,7 +591,8 @@ void WindowDem::retire(bool measuring) noexcept {
 
 double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcept {
   // Mobile grains: the feed column, the pile and the active stretch behind the blade, at a
-  // loose solid fraction of 0.5; steps: the prefeed and each segment's warmup + measure travel.
+  // loose solid fraction of 0.5; steps: the prefeed and each segment's travel (warm-up, the
+  // measured stretch, and the active and frozen stretches the drop line must cross after it).
   const double d = sand_.mean_diameter_mm * settings_.particle_scale;
   const double grain_mm3 = kPi / 6 * d * d * d;
   const double h = c.thickness_mm;
@@ -616,7 +603,7 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
   double seconds = settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
-    seconds += (settings_.warmup_mm + settings_.measure_mm) / v;
+    seconds += (settings_.warmup_mm + settings_.measure_mm + settings_.active_behind_mm + settings_.frozen_behind_mm) / v;
   }
   return grains * seconds / dt_;
 }
@@ -730,13 +717,19 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       one_step(v, f, a, false);
     }
     if (stopped || overflow_ || diverged_) break;
-    // Measure: bins begin where grains are dropped at the moment the measuring starts.
-    measure_y0_ = drop_line_y();
+    // Measure the deposit this segment lays: the bins begin at the blade's back face as the
+    // warm-up ends (what lies behind it was laid earlier), and the segment's commands go on
+    // until the drop line has passed the last bin, the measured stretch plus the active and
+    // frozen stretches (1.2 mm by default) further, so that every measured grain was laid and
+    // settled under these commands. (Until model version 2 the bins began at the drop line,
+    // 1.5 mm further back: the measured stretch was laid from before the warm-up;
+    // docs/accuracy.md, "Where the window measures".)
+    measure_y0_ = cruise_y_ - sand_.blade_thickness_mm * 1e-3;
     bin_base_ = s * bins_per_segment;
     bins_in_segment_ = bins_per_segment;
     record_deposit_ = (s == c.segment_count - 1);
-    const double measure_start = cruise_y_;
-    while (cruise_y_ - measure_start < bins_per_segment * bin_m && !overflow_ && !diverged_) {
+    const double measure_end_y = measure_y0_ + bins_per_segment * bin_m;
+    while (drop_line_y() < measure_end_y && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
       one_step(v, f, a, true);
     }

@@ -29,6 +29,7 @@
 #include "firmware_model/contact/hertz_mindlin.hpp"
 #include "firmware_model/predictor.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -57,7 +58,9 @@ struct SandAndMachine {
   double blade_thickness_mm = 0.3;
   double slot_width_mm = 1.0;
   double slot_height_mm = 0.4;
-  double floor_grain_diameter_mm = 0.150;  // the rough floor's grains (ceramsite mean)
+  // The rough floor's grains: the ceramsite's number-mean diameter of the truncated normal, as
+  // the engine lays them (sim/process/recoating_run.cpp; 0.150 until model version 2).
+  double floor_grain_diameter_mm = 0.1517384;
   double floor_coverage = 0.5;
   double gravity_m_s2 = 9.81;
 };
@@ -80,6 +83,27 @@ struct WindowSettings {
 
   std::uint64_t hash() const;     // of every field, to tie a calibration to these settings
 };
+
+// The real-valued settings by name, in one list: the hash, the calibration file and the command
+// line's --window all walk it, so that a field is added in one place. (capacity and seed, an int
+// and an unsigned, are named beside it by each.)
+struct WindowSettingField {
+  const char* name;
+  double WindowSettings::*member;
+};
+inline constexpr std::array<WindowSettingField, 11> kWindowSettingFields = {{
+    {"width_mm", &WindowSettings::width_mm},
+    {"feed_height_mm", &WindowSettings::feed_height_mm},
+    {"active_behind_mm", &WindowSettings::active_behind_mm},
+    {"frozen_behind_mm", &WindowSettings::frozen_behind_mm},
+    {"warmup_mm", &WindowSettings::warmup_mm},
+    {"measure_mm", &WindowSettings::measure_mm},
+    {"bin_mm", &WindowSettings::bin_mm},
+    {"stiffness_factor", &WindowSettings::stiffness_factor},
+    {"step_fraction", &WindowSettings::step_fraction},
+    {"particle_scale", &WindowSettings::particle_scale},
+    {"prefeed_s", &WindowSettings::prefeed_s},
+}};
 
 // What one run of the window measured.
 struct WindowResult {

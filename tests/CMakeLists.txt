@@ -50,6 +50,13 @@ add_test(NAME tools.predict_command_keeps_its_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/predict_cli_test.sh $<TARGET_FILE:recoat>)
 set_tests_properties(tools.predict_command_keeps_its_contract PROPERTIES TIMEOUT 300)
 
+# `recoat calibrate --points` fits again on a calibration file's points, and its --json keeps
+# its error keys (tests/tools/calibrate_cli_test.sh).
+add_test(NAME tools.calibrate_command_keeps_its_contract
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/calibrate_cli_test.sh $<TARGET_FILE:recoat>
+                 ${PROJECT_SOURCE_DIR}/tools/recoat/data/calibration.json)
+set_tests_properties(tools.calibrate_command_keeps_its_contract PROPERTIES TIMEOUT 300)
+
 # The bridge across processes over udpm:// in a private network namespace, with the real
 # lcm-logger and lcm-logplayer (tests/bridge/udpm_test.sh); and SIGKILL at 20 random moments
 # (tests/bridge/sigkill_test.sh) on the demo job's log, written at build time.

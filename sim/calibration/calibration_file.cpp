@@ -40,19 +40,11 @@ std::string now_utc() {
 }
 
 json settings_json(const firmware::WindowSettings& s) {
-  return {{"width_mm", s.width_mm},
-          {"feed_height_mm", s.feed_height_mm},
-          {"active_behind_mm", s.active_behind_mm},
-          {"frozen_behind_mm", s.frozen_behind_mm},
-          {"warmup_mm", s.warmup_mm},
-          {"measure_mm", s.measure_mm},
-          {"bin_mm", s.bin_mm},
-          {"stiffness_factor", s.stiffness_factor},
-          {"step_fraction", s.step_fraction},
-          {"particle_scale", s.particle_scale},
-          {"prefeed_s", s.prefeed_s},
-          {"capacity", s.capacity},
-          {"seed", s.seed}};
+  json j;
+  for (const auto& f : firmware::kWindowSettingFields) j[f.name] = s.*f.member;
+  j["capacity"] = s.capacity;
+  j["seed"] = s.seed;
+  return j;
 }
 
 // Reading: every access names the key's path in the file, so a message says what is wrong.
@@ -140,17 +132,7 @@ struct Reader {
   firmware::WindowSettings settings(const json& j) const {
     const std::string p = "window_settings";
     firmware::WindowSettings s;
-    s.width_mm = real(j, "width_mm", p);
-    s.feed_height_mm = real(j, "feed_height_mm", p);
-    s.active_behind_mm = real(j, "active_behind_mm", p);
-    s.frozen_behind_mm = real(j, "frozen_behind_mm", p);
-    s.warmup_mm = real(j, "warmup_mm", p);
-    s.measure_mm = real(j, "measure_mm", p);
-    s.bin_mm = real(j, "bin_mm", p);
-    s.stiffness_factor = real(j, "stiffness_factor", p);
-    s.step_fraction = real(j, "step_fraction", p);
-    s.particle_scale = real(j, "particle_scale", p);
-    s.prefeed_s = real(j, "prefeed_s", p);
+    for (const auto& f : firmware::kWindowSettingFields) s.*f.member = real(j, f.name, p);
     s.capacity = int(integer(j, "capacity", p));
     s.seed = unsigned_integer(j, "seed", p);
     return s;
@@ -230,8 +212,9 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
   if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
-CalibrationRecord read_calibration_file(const std::string& path, const firmware::WindowSettings& expected_settings) {
-  const Reader r{path};
+namespace {
+
+json parse_calibration_json(const Reader& r, const std::string& path) {
   std::ifstream f(path);
   if (!f) r.fail(std::string("cannot open it: ") + std::strerror(errno));
   std::stringstream buffer;
@@ -245,6 +228,42 @@ CalibrationRecord read_calibration_file(const std::string& path, const firmware:
     r.fail(std::string("not valid JSON (truncated or malformed): ") + e.what());
   }
   if (!j.is_object()) r.fail("the document is not a JSON object");
+  return j;
+}
+
+std::vector<CalibrationFilePoint> read_points(const Reader& r, const json& j) {
+  std::vector<CalibrationFilePoint> out;
+  const json& points = r.array(j, "points", "");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string p = "points[" + std::to_string(i) + "]";
+    CalibrationFilePoint fp;
+    const std::string role = r.text(points[i], "role", p);
+    if (role != "fit" && role != "validation") r.fail("'" + p + ".role' is \"" + role + "\", not fit or validation");
+    fp.validation = role == "validation";
+    fp.point.commands = r.commands(r.at(points[i], "commands", p), p + ".commands");
+    fp.point.porosity = r.real(points[i], "full_engine_porosity", p);
+    fp.point.porosity_sd = r.real(points[i], "porosity_sd", p);
+    fp.point.seeds = int(r.integer(points[i], "seeds", p));
+    out.push_back(fp);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<CalibrationFilePoint> read_calibration_points(const std::string& path) {
+  const Reader r{path};
+  const json j = parse_calibration_json(r, path);
+  const std::int64_t format_version = r.integer(j, "format_version", "");
+  if (format_version != firmware::kCalibrationFormatVersion)
+    r.fail("made for format_version " + std::to_string(format_version) + "; this build reads format_version " +
+           std::to_string(firmware::kCalibrationFormatVersion));
+  return read_points(r, j);
+}
+
+CalibrationRecord read_calibration_file(const std::string& path, const firmware::WindowSettings& expected_settings) {
+  const Reader r{path};
+  const json j = parse_calibration_json(r, path);
 
   // Versions first: a file of another layout may have any other keys.
   const std::int64_t format_version = r.integer(j, "format_version", "");
@@ -290,19 +309,7 @@ CalibrationRecord read_calibration_file(const std::string& path, const firmware:
   c.window_residual_sd = r.real(cj, "window_residual_sd", cp);
   c.points = int(r.integer(cj, "points", cp));
 
-  const json& points = r.array(j, "points", "");
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::string p = "points[" + std::to_string(i) + "]";
-    CalibrationFilePoint fp;
-    const std::string role = r.text(points[i], "role", p);
-    if (role != "fit" && role != "validation") r.fail("'" + p + ".role' is \"" + role + "\", not fit or validation");
-    fp.validation = role == "validation";
-    fp.point.commands = r.commands(r.at(points[i], "commands", p), p + ".commands");
-    fp.point.porosity = r.real(points[i], "full_engine_porosity", p);
-    fp.point.porosity_sd = r.real(points[i], "porosity_sd", p);
-    fp.point.seeds = int(r.integer(points[i], "seeds", p));
-    rec.points.push_back(fp);
-  }
+  rec.points = read_points(r, j);
   return rec;
 }
 

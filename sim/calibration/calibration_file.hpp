@@ -53,6 +53,12 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
 // other than expected_settings.hash() (both hashes named).
 CalibrationRecord read_calibration_file(const std::string& path, const firmware::WindowSettings& expected_settings);
 
+// Reads only the full-engine points of a file (to fit again on them, `recoat calibrate
+// --points`): any model_version and window settings, as the points are the full engine's and do
+// not depend on the reduced model. Refuses, as above, a file that cannot be read or parsed, of
+// another format_version, or with a malformed point.
+std::vector<CalibrationFilePoint> read_calibration_points(const std::string& path);
+
 // The commands of a layer as the JSON object the file and the commands' --json use (`recoat
 // calibrate`, `predict`, `pareto`): layer, thickness_mm, silica_mass_fraction, substrate
 // ("rough_floor" / "previous_layer"), segments (array of length_mm, speed_mm_s, frequency_Hz,

@@ -2,7 +2,7 @@
 // it is given no scene (and no --full), so that the first command a user types answers in about
 // a minute and a half on one core. The same list defines the job that the full-engine predictor
 // (sim/process/full_engine_predictor.hpp) and the calibration's design of experiments
-// (tools/calibration/run_doe.sh, `recoat calibrate`) run, so that all three describe one job.
+// (`recoat calibrate`) runs, so that all three describe one job.
 //
 // One layer on a shorter (4 mm), narrower (1 mm strip) job box, measured over y = 1.5 .. 3.5 mm,
 // with a 3.5 mg charge and shortened settling and pre-feed times (docs/cli.md, `recoat run`).

@@ -84,11 +84,30 @@ TEST_CASE("Window settings that cannot work are refused at construction", "[wind
   s = quick_settings();
   s.step_fraction = 0.8;
   REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("step_fraction"));
-  // Warm-up + measure (1 + 1 mm) not past the drop line (0.3 + 3.0 + 0.4 mm behind the blade's
-  // front): it measured only bed laid before the pass and answered ~0.99 before this check.
-  s = quick_settings();
+}
+
+TEST_CASE("The window measures the deposit its pass lays, however far back grains are dropped", "[window_dem]") {
+  // Until model version 2 the bins began at the drop line when the warm-up ended. With the drop
+  // line 0.3 + 3.0 + 0.4 mm behind the blade's front, the 1 + 1 mm of travel then measured only
+  // bed the blade never covered and answered about 0.99. The bins now begin at the blade's back
+  // face and the run goes on until the drop line has passed them, so a long active stretch
+  // measures a laid layer: the same band as the default (0.5-0.95 holds every layer of the
+  // hard cases below at the default 0.28 mm; 0.99 does not).
+  WindowSettings s = quick_settings();
   s.active_behind_mm = 3.0;
-  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("does not reach past the drop line"));
+  WindowDem w(SandAndMachine{}, s);
+  const WindowResult r = run(w, commands(160));
+  REQUIRE(r.error == PredictError::none);
+  REQUIRE(r.bins == 2);
+  CHECK(r.porosity > 0.5);
+  CHECK(r.porosity < 0.95);
+  // No warm-up at all is a valid setting now: the measured stretch starts at the pass's start.
+  s = quick_settings();
+  s.warmup_mm = 0;
+  WindowDem w0(SandAndMachine{}, s);
+  const WindowResult r0 = run(w0, commands(160));
+  REQUIRE(r0.error == PredictError::none);
+  CHECK(r0.porosity < 0.95);
 }
 
 TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {

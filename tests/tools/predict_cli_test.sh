@@ -3,7 +3,8 @@
 # checks read (porosity, porosity_sd, fidelity, compute_s, deadline_met); a NaN speed and an
 # unparsable --mix exit with status 2 and say which option was wrong; a deadline too short for
 # the window DEM gives the fitted tier with deadline_met true; the window DEM answers the same
-# commands with the same porosity twice (determinism through the whole command).
+# commands with the same porosity twice (determinism through the whole command); bad --window
+# settings exit 2 naming the key.
 # Usage: predict_cli_test.sh RECOAT
 set -euo pipefail
 recoat=$1
@@ -31,4 +32,16 @@ err=$("$recoat" predict --mix 3-7 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] || { echo "bad mix: exit $rc, expected 2"; exit 1; }
 grep -q -- "--mix 3-7" <<<"$err" || { echo "bad mix: message was: $err"; exit 1; }
+# --window: a fractional capacity and an unknown key are refused with the key named (the list of
+# known keys comes from the one field table, firmware_model/window_dem.hpp).
+set +e
+err=$("$recoat" predict --window capacity=2500.5 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "fractional capacity: exit $rc, expected 2"; exit 1; }
+grep -q "capacity must be a whole number" <<<"$err" || { echo "fractional capacity: message was: $err"; exit 1; }
+set +e
+err=$("$recoat" predict --window widht_mm=1 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "unknown window key: exit $rc, expected 2"; exit 1; }
+grep -q "unknown key 'widht_mm' (width_mm, feed_height_mm" <<<"$err" || { echo "unknown window key: message was: $err"; exit 1; }
 echo "ok"

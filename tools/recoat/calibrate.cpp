@@ -2,8 +2,7 @@
 // full-engine runs over a design of experiments, and writes it as DIR/calibration.json
 // (sim/calibration/calibration_file.hpp).
 //
-// The design (docs/accuracy.md, "Calibration"; the same sweeps as tools/calibration/run_doe.sh)
-// is a set of `recoat sweep` runs of the short default job (sim/scene/short_default.hpp) with the
+// The design (docs/accuracy.md, "Calibration") is a set of `recoat sweep` runs of the short default job (sim/scene/short_default.hpp) with the
 // bond shear test off, at 100 Hz: a speed x silica-fraction grid, two thicknesses, two vibration
 // amplitudes, and four held-out validation points. With --doe DIR the sweeps' results already in
 // DIR are read (each subdirectory holding a sweep.json; those whose name begins with
@@ -47,8 +46,10 @@ using nlohmann::json;
 struct CalibrateOptions {
   std::string out_dir = "out/calibration";
   std::string doe_dir;
+  std::string points_file;
   int jobs = 2;
-  int seeds = 2;
+  int seeds = 6;
+  int window_seeds = 6;
   bool quick = false;
   bool json = false;
   std::vector<double> rolling = {0.0, 0.05, 0.10, 0.15, 0.20, 0.30, 0.40, 0.50};
@@ -65,8 +66,8 @@ struct DesignSweep {
   std::string speeds, fractions, thicknesses, amplitudes;
 };
 
-// The design of experiments (docs/accuracy.md "Calibration"; tools/calibration/run_doe.sh runs
-// the same sweeps). 100 Hz throughout.
+// The design of experiments (docs/accuracy.md "Calibration"; the one place it is written).
+// 100 Hz throughout.
 const std::vector<DesignSweep> kDesign = {
     {"grid_A", "120,160,200", "0.1,0.3,0.5", "0.28", "0.05"},  // speed x silica fraction
     {"grid_B", "160", "0.3", "0.22,0.34", "0.05"},            // layer thickness
@@ -226,10 +227,39 @@ std::vector<DoePoint> read_doe(const std::string& dir) {
   return out;
 }
 
+// A point's answers: the window's raw porosity (mean over the window seeds), that mean mapped,
+// each seed's run mapped (what one real-time answer would be), and the fitted tier.
+// The full-engine points kept in a calibration file (of any model version), as they were read
+// from their sweeps: fitting again after the reduced model changed needs no engine run.
+std::vector<DoePoint> read_file_points(const std::string& file) {
+  std::vector<DoePoint> out;
+  int fit = 0, held_out = 0;
+  for (const sim::CalibrationFilePoint& p : sim::read_calibration_points(file)) {
+    DoePoint d;
+    d.point = p.point;
+    d.validation = p.validation;
+    d.sweep = p.validation ? "validation" : "fit";
+    d.label = "p" + std::to_string(p.validation ? held_out++ : fit++);
+    d.overrides = design_overrides(false);
+    out.push_back(d);
+  }
+  if (out.empty()) throw BadInput("--points " + file + ": the file holds no points");
+  return out;
+}
+
 struct Row {
   const DoePoint* doe;
   double window_raw, window_mapped, fitted;
+  std::vector<double> window_mapped_runs;
 };
+
+// The rms over the runs of one answer's error against the engine, pp: what one real-time answer
+// at this point is off by, window noise included.
+double single_run_rms_pp(const Row& r) {
+  double s = 0;
+  for (double m : r.window_mapped_runs) s += (m - r.doe->point.porosity) * (m - r.doe->point.porosity);
+  return 100.0 * std::sqrt(s / double(r.window_mapped_runs.size()));
+}
 
 json row_json(const Row& r) {
   const auto& pt = r.doe->point;
@@ -241,41 +271,62 @@ json row_json(const Row& r) {
           {"seeds", pt.seeds},
           {"window_raw", r.window_raw},
           {"window_mapped", r.window_mapped},
+          {"window_mapped_runs", r.window_mapped_runs},
           {"fitted", r.fitted},
           {"error_pp", 100.0 * (r.window_mapped - pt.porosity)},
+          {"single_run_rms_error_pp", single_run_rms_pp(r)},
           {"fitted_error_pp", 100.0 * (r.fitted - pt.porosity)}};
 }
 
-double rms_pp(const std::vector<Row>& rows, bool fitted) {
+enum class Answer { window_single_run, window_seed_mean, fitted };
+
+// The rms error over the rows, pp: of one window run (over every point and seed), of the
+// window's mean over its seeds, or of the fitted tier.
+double rms_pp(const std::vector<Row>& rows, Answer answer) {
   if (rows.empty()) return std::nan("");
   double s = 0;
   for (const auto& r : rows) {
-    const double e = 100.0 * ((fitted ? r.fitted : r.window_mapped) - r.doe->point.porosity);
+    if (answer == Answer::window_single_run) {
+      s += std::pow(single_run_rms_pp(r), 2);
+      continue;
+    }
+    const double e = 100.0 * ((answer == Answer::fitted ? r.fitted : r.window_mapped) - r.doe->point.porosity);
     s += e * e;
   }
   return std::sqrt(s / double(rows.size()));
+}
+
+json rms_json(const std::vector<Row>& rows) {
+  auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"window_single_run", finite_or_null(rms_pp(rows, Answer::window_single_run))},
+          {"window_seed_mean", finite_or_null(rms_pp(rows, Answer::window_seed_mean))},
+          {"fitted", finite_or_null(rms_pp(rows, Answer::fitted))}};
 }
 
 void print_rows(const char* title, const std::vector<Row>& rows) {
   std::printf("\n%s\n", title);
   std::printf("%-13s %6s %6s %6s %6s  %8s %7s  %8s %8s %8s  %7s %7s\n", "sweep", "v_mm_s", "silica", "h_mm", "A_mm",
               "full", "sd", "win_raw", "win_map", "fitted", "err_pp", "fit_pp");
+  std::printf("%-13s %6s %6s %6s %6s  %8s %7s  %8s %8s %8s  %7s %7s  %s\n", "", "", "", "", "", "(mean)", "", "(mean)",
+              "(mean)", "", "(mean)", "", "one-run rms pp");
   for (const auto& r : rows) {
     const auto& c = r.doe->point.commands;
-    std::printf("%-13s %6.0f %6.3f %6.3f %6.3f  %8.4f %7.4f  %8.4f %8.4f %8.4f  %+7.2f %+7.2f\n", r.doe->sweep.c_str(),
-                c.segments[0].speed_mm_s, c.silica_mass_fraction, c.thickness_mm, c.segments[0].amplitude_mm,
-                r.doe->point.porosity, r.doe->point.porosity_sd, r.window_raw, r.window_mapped, r.fitted,
-                100.0 * (r.window_mapped - r.doe->point.porosity), 100.0 * (r.fitted - r.doe->point.porosity));
+    std::printf("%-13s %6.0f %6.3f %6.3f %6.3f  %8.4f %7.4f  %8.4f %8.4f %8.4f  %+7.2f %+7.2f  %6.2f\n",
+                r.doe->sweep.c_str(), c.segments[0].speed_mm_s, c.silica_mass_fraction, c.thickness_mm,
+                c.segments[0].amplitude_mm, r.doe->point.porosity, r.doe->point.porosity_sd, r.window_raw,
+                r.window_mapped, r.fitted, 100.0 * (r.window_mapped - r.doe->point.porosity),
+                100.0 * (r.fitted - r.doe->point.porosity), single_run_rms_pp(r));
   }
 }
 
 int run_calibrate(const CalibrateOptions& opt) {
-  std::string doe_dir = opt.doe_dir;
+  if (!opt.doe_dir.empty() && !opt.points_file.empty()) throw BadInput("--doe and --points: give one source of points");
+  std::string doe_dir = !opt.points_file.empty() ? opt.points_file : opt.doe_dir;
   if (doe_dir.empty()) {
     doe_dir = opt.out_dir + (opt.quick ? "/doe_quick" : "/doe");
     run_design(doe_dir, opt);
   }
-  const std::vector<DoePoint> doe = read_doe(doe_dir);
+  const std::vector<DoePoint> doe = opt.points_file.empty() ? read_doe(doe_dir) : read_file_points(opt.points_file);
   std::vector<firmware::CalibrationPoint> fit_points;
   for (const auto& d : doe)
     if (!d.validation) fit_points.push_back(d.point);
@@ -291,29 +342,43 @@ int run_calibrate(const CalibrateOptions& opt) {
   const firmware::WindowSettings settings;
   const firmware::SandAndMachine sand;
   const std::vector<double> candidates = opt.quick ? std::vector<double>{0.10, 0.20} : opt.rolling;
+  const int window_seeds = opt.quick ? 1 : opt.window_seeds;
   std::cerr << "calibrate: fitting on " << fit_points.size() << " points (" << doe.size() - fit_points.size()
-            << " held out), " << candidates.size() << " rolling-friction candidates\n"
+            << " held out), " << candidates.size() << " rolling-friction candidates, " << window_seeds
+            << " window seeds\n"
             << std::flush;
   firmware::CalibrationFitReport report;
-  const firmware::Calibration cal = firmware::fit_calibration(fit_points, settings, sand, candidates, &report);
+  const firmware::Calibration cal =
+      firmware::fit_calibration(fit_points, settings, sand, candidates, &report, window_seeds);
 
   std::vector<Row> fit_rows, validation_rows;
   std::size_t k = 0;
   for (const auto& d : doe)
     if (!d.validation) {
-      fit_rows.push_back({&d, report.window_raw.at(k), report.window_mapped.at(k), report.fitted.at(k)});
+      Row r{&d, report.window_raw.at(k), report.window_mapped.at(k), report.fitted.at(k), {}};
+      for (double raw : report.window_raw_runs.at(k)) r.window_mapped_runs.push_back(cal.map_window(raw));
+      fit_rows.push_back(r);
       ++k;
     }
-  firmware::RealtimePredictor predictor(settings, cal, sand);
+  // The held-out points, answered as the predictor answers (its window, its map), at the same
+  // window seeds as the fit: the first is the predictor's own seed.
+  std::vector<std::unique_ptr<firmware::RealtimePredictor>> predictors;
+  for (int s = 0; s < window_seeds; ++s)
+    predictors.push_back(std::make_unique<firmware::RealtimePredictor>(firmware::window_seed_settings(settings, s), cal, sand));
   for (const auto& d : doe)
     if (d.validation) {
-      predictor.reset_job();
-      const firmware::WindowResult w = predictor.run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
-      if (w.error != firmware::PredictError::none)
-        throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label +
-                                 "' failed: " + firmware::predict_error_name(w.error));
-      const firmware::Prediction f = predictor.predict_fitted(d.point.commands);
-      validation_rows.push_back({&d, w.porosity, cal.map_window(w.porosity), f.porosity});
+      Row r{&d, 0, 0, predictors[0]->predict_fitted(d.point.commands).porosity, {}};
+      for (auto& predictor : predictors) {
+        predictor->reset_job();
+        const firmware::WindowResult w = predictor->run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
+        if (w.error != firmware::PredictError::none)
+          throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label +
+                                   "' failed: " + firmware::predict_error_name(w.error));
+        r.window_raw += w.porosity / window_seeds;
+        r.window_mapped_runs.push_back(cal.map_window(w.porosity));
+      }
+      r.window_mapped = cal.map_window(r.window_raw);
+      validation_rows.push_back(r);
     }
 
   sim::CalibrationRecord record;
@@ -340,8 +405,9 @@ int run_calibrate(const CalibrateOptions& opt) {
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
     j["rolling_candidates"].push_back({{"silica_rolling_friction", report.rolling_candidates[i]},
                                        {"window_residual_sd", i < report.residual_sd.size() ? json(report.residual_sd[i]) : json(nullptr)}});
-  j["validation_rms_error_pp"] = {{"window_mapped", rms_pp(validation_rows, false)},
-                                  {"fitted", rms_pp(validation_rows, true)}};
+  j["window_seeds"] = window_seeds;
+  j["grid_rms_error_pp"] = rms_json(fit_rows);
+  j["validation_rms_error_pp"] = rms_json(validation_rows);
   j["window_seconds"] = report.window_seconds;
   for (auto* key : {"window_residual_sd", "fitted_residual_sd"})
     if (!std::isfinite(j[key].get<double>())) j[key] = nullptr;
@@ -356,8 +422,12 @@ int run_calibrate(const CalibrateOptions& opt) {
     std::printf(" %.3g -> sd %.4f", report.rolling_candidates[i], i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
   std::printf(")\nwindow map: full = %.4f + %.4f x window, residual sd %.4f\n", cal.window_offset, cal.window_scale,
               cal.window_residual_sd);
-  std::printf("fitted tier residual sd %.4f; held-out rms error: window %.2f pp, fitted %.2f pp\n",
-              cal.fitted_residual_sd, rms_pp(validation_rows, false), rms_pp(validation_rows, true));
+  std::printf("rms error, pp (one window run / the window's mean over %d seeds / fitted tier): "
+              "grid %.2f / %.2f / %.2f, held out %.2f / %.2f / %.2f\n",
+              window_seeds, rms_pp(fit_rows, Answer::window_single_run), rms_pp(fit_rows, Answer::window_seed_mean),
+              rms_pp(fit_rows, Answer::fitted), rms_pp(validation_rows, Answer::window_single_run),
+              rms_pp(validation_rows, Answer::window_seed_mean), rms_pp(validation_rows, Answer::fitted));
+  std::printf("fitted tier residual sd %.4f\n", cal.fitted_residual_sd);
   std::printf("wrote %s (window runs %.1f s)\n", file.c_str(), report.window_seconds);
   return 0;
 }
@@ -373,9 +443,15 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--doe", opt->doe_dir,
                   "read the design's full-engine results from the sweep.json files in DIR's subdirectories "
                   "(validation* = held out) instead of running it");
+  cmd->add_option("--points", opt->points_file,
+                  "fit on the full-engine points kept in this calibration file (any model version) instead of "
+                  "running the design");
   cmd->add_option("--jobs", opt->jobs, "full-engine runs at once when running the design (default 2)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--seeds", opt->seeds, "seeds per design point when running the design (default 2)")
+  cmd->add_option("--seeds", opt->seeds, "full-engine seeds per design point when running the design (default 6)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--window-seeds", opt->window_seeds,
+                  "window DEM seeds per point, for the fit and the error report (default 6; --quick: 1)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--rolling", opt->rolling,
                   "candidate silica rolling frictions for the window (default 0,0.05,0.1,0.15,0.2,0.3,0.4,0.5)")

@@ -37,6 +37,7 @@ struct ParetoPoint {
   double error_pp = 0;
   bool on_front = false;
   double grid_residual_pp = -1;  // the setting's residual sd over the calibration points (< 0: none)
+  double single_run_rms_pp = -1; // rms over the window seeds of one answer's error (< 0: not a window point)
 };
 
 struct WindowVariant {
@@ -61,8 +62,6 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window softer (E x 0.03)", [](auto& s) { s.stiffness_factor = 0.03; });
   with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
-  // 1 mm of warm-up as the default: with 0.5 mm, warm-up + measure did not reach past the drop
-  // line and measured only bed laid before the pass (refused since; docs/accuracy.md).
   with("window short (1 mm measured)", [](auto& s) { s.measure_mm = 1.0; });
   with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
@@ -88,6 +87,7 @@ void add_pareto_command(CLI::App& app) {
     std::string calibration;
     std::string out = "out/pareto";
     int reference_seeds = 3;
+    int window_seeds = 4;
     double reference_step_fraction = 0.1;
     bool quick = false;
     bool reference_only = false;
@@ -100,6 +100,9 @@ void add_pareto_command(CLI::App& app) {
   cmd->add_option("--reference-seeds", opt->reference_seeds, "seeds of the finest full-engine run (default 3)");
   cmd->add_option("--reference-step-fraction", opt->reference_step_fraction,
                   "its time step, fraction of the Rayleigh time (default 0.1)");
+  cmd->add_option("--window-seeds", opt->window_seeds,
+                  "window DEM seeds per setting, for its map's fit and its answer at the reference (default 4; --quick: 1)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--quick", opt->quick, "one window setting, a one-seed reference: checks the command works");
   cmd->add_flag("--reference-only", opt->reference_only, "only run (or show) the cached reference run");
   cmd->add_flag("--json", opt->json, "print pareto.json on stdout");
@@ -156,9 +159,10 @@ void add_pareto_command(CLI::App& app) {
       for (const auto& p : record.points)
         if (!p.validation) fit_points.push_back(p.point);
       std::vector<ParetoPoint> pts;
-      auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, double grid_pp = -1) {
+      auto add = [&](std::string setting, std::string tier, double wall_s, double porosity, double grid_pp = -1,
+                     double single_run_pp = -1) {
         pts.push_back({std::move(setting), std::move(tier), wall_s, porosity, 100.0 * (porosity - ref_porosity), false,
-                       grid_pp});
+                       grid_pp, single_run_pp});
         const auto& p = pts.back();
         info << "  " << p.setting << ": porosity " << p.porosity << ", error " << p.error_pp << " pp, " << p.wall_s
              << " s\n";
@@ -173,19 +177,31 @@ void add_pareto_command(CLI::App& app) {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 1000;
         add("fitted tier", "fitted", s, p.porosity, 100.0 * record.calibration.fitted_residual_sd);
       }
-      // The window settings, each with its own map fitted on the calibration points.
+      // The window settings, each with its own map fitted on the calibration points over the
+      // window seeds; its answer at the reference is the mean over the same seeds (one run's
+      // own scatter, 2 pp at the default, would otherwise decide its place), its wall time the
+      // mean per run, and one run's error is reported beside it.
+      const int window_seeds = opt->quick ? 1 : opt->window_seeds;
       for (const WindowVariant& v : window_variants(opt->quick)) {
         const double rolling = v.silica_rolling >= 0 ? v.silica_rolling : record.calibration.silica_rolling_friction;
-        info << v.name << ": fitting its map on " << fit_points.size() << " points ...\n";
-        firmware::Calibration cal =
-            firmware::fit_calibration(fit_points, v.settings, firmware::SandAndMachine{}, {rolling});
+        info << v.name << ": fitting its map on " << fit_points.size() << " points x " << window_seeds
+             << " window seeds ...\n";
+        firmware::Calibration cal = firmware::fit_calibration(fit_points, v.settings, firmware::SandAndMachine{},
+                                                              {rolling}, nullptr, window_seeds);
         cal.fitted_coefficients = record.calibration.fitted_coefficients;
         cal.fitted_residual_sd = record.calibration.fitted_residual_sd;
-        firmware::RealtimePredictor rt(v.settings, cal);
-        const firmware::Prediction p = rt.predict(ref, 1e9);
-        if (p.fidelity != firmware::Fidelity::window_dem)
-          throw std::runtime_error(v.name + ": " + p.message.data());
-        add(v.name, "window_dem", p.compute_s, p.porosity, 100.0 * cal.window_residual_sd);
+        double sum_p = 0, sum_s = 0, sum_e2 = 0;
+        for (int k = 0; k < window_seeds; ++k) {
+          firmware::RealtimePredictor rt(firmware::window_seed_settings(v.settings, k), cal);
+          const firmware::Prediction p = rt.predict(ref, 1e9);
+          if (p.fidelity != firmware::Fidelity::window_dem)
+            throw std::runtime_error(v.name + ": " + p.message.data());
+          sum_p += p.porosity;
+          sum_s += p.compute_s;
+          sum_e2 += std::pow(100.0 * (p.porosity - ref_porosity), 2);
+        }
+        add(v.name, "window_dem", sum_s / window_seeds, sum_p / window_seeds, 100.0 * cal.window_residual_sd,
+            std::sqrt(sum_e2 / window_seeds));
       }
       // The full engine itself at its default and a coarse step, one seed each.
       if (!opt->quick) {
@@ -213,7 +229,10 @@ void add_pareto_command(CLI::App& app) {
         j["points"].push_back({{"setting", p.setting}, {"tier", p.tier}, {"wall_s", p.wall_s},
                                {"porosity", p.porosity}, {"porosity_error_pp", p.error_pp}, {"on_front", p.on_front},
                                {"calibration_residual_sd_pp",
-                                p.grid_residual_pp >= 0 ? nlohmann::json(p.grid_residual_pp) : nlohmann::json(nullptr)}});
+                                p.grid_residual_pp >= 0 ? nlohmann::json(p.grid_residual_pp) : nlohmann::json(nullptr)},
+                               {"single_run_rms_error_pp",
+                                p.single_run_rms_pp >= 0 ? nlohmann::json(p.single_run_rms_pp) : nlohmann::json(nullptr)}});
+      j["window_seeds"] = window_seeds;
       std::ofstream(opt->out + "/pareto.json") << j.dump(2) << "\n";
 
       // The chart: |error| against wall time, log axes; the front joined.
@@ -239,12 +258,14 @@ void add_pareto_command(CLI::App& app) {
       if (opt->json) {
         std::cout << j.dump(2) << "\n";
       } else {
-        std::printf("%-58s %10s %9s %9s %8s %s\n", "setting", "wall_s", "porosity", "error_pp", "grid_pp", "front");
+        std::printf("%-58s %10s %9s %9s %8s %8s %s\n", "setting", "wall_s", "porosity", "error_pp", "run_pp",
+                    "grid_pp", "front");
         for (const auto& p : pts) {
-          char grid[16] = "-";
+          char grid[16] = "-", run[16] = "-";
           if (p.grid_residual_pp >= 0) std::snprintf(grid, sizeof grid, "%.2f", p.grid_residual_pp);
-          std::printf("%-58s %10.4g %9.4f %+9.2f %8s %s\n", p.setting.c_str(), p.wall_s, p.porosity, p.error_pp, grid,
-                      p.on_front ? "*" : "");
+          if (p.single_run_rms_pp >= 0) std::snprintf(run, sizeof run, "%.2f", p.single_run_rms_pp);
+          std::printf("%-58s %10.4g %9.4f %+9.2f %8s %8s %s\n", p.setting.c_str(), p.wall_s, p.porosity, p.error_pp,
+                      run, grid, p.on_front ? "*" : "");
         }
         std::printf("reference %.4f +- %.4f (%d seeds); wrote %s/pareto.json and pareto.svg\n", ref_porosity,
                     reference.value("porosity_sd", 0.0), seeds, opt->out.c_str());

@@ -1,8 +1,10 @@
 // Shared pieces of the real-time commands (realtime_common.hpp).
 #include "tools/recoat/realtime_common.hpp"
+#include "tools/recoat/sweep_plan.hpp"
 
 #include "sim/calibration/calibration_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -29,12 +31,9 @@ firmware::LayerCommands layer_commands(const CommandOptions& o) {
   c.thickness_mm = o.thickness_mm;
   c.silica_mass_fraction = o.silica_mass_fraction;
   if (!o.mix.empty()) {
-    double a = 0, b = 0;
-    char colon = 0;
-    std::istringstream in(o.mix);
-    if (!(in >> a >> colon >> b) || colon != ':' || !(a >= 0 && b >= 0 && a + b > 0) || !in.eof())
-      throw std::invalid_argument("--mix " + o.mix + ": expected SILICA:CERAMSITE, e.g. 3:7");
-    c.silica_mass_fraction = a / (a + b);
+    const auto fraction = silica_mass_fraction_of_ratio(o.mix);
+    if (!fraction) throw std::invalid_argument("--mix " + o.mix + ": expected SILICA:CERAMSITE, e.g. 3:7");
+    c.silica_mass_fraction = *fraction;
   }
   if (o.substrate == "rough_floor") c.substrate = firmware::Substrate::rough_floor;
   else if (o.substrate == "previous_layer") c.substrate = firmware::Substrate::previous_layer;
@@ -84,24 +83,22 @@ firmware::WindowSettings window_settings(const std::vector<std::string>& assignm
     }
     if (eq == std::string::npos || text.empty() || used != text.size())
       throw std::invalid_argument("--window " + a + ": expected KEY=NUMBER");
-    if (key == "width_mm") s.width_mm = v;
-    else if (key == "feed_height_mm") s.feed_height_mm = v;
-    else if (key == "active_behind_mm") s.active_behind_mm = v;
-    else if (key == "frozen_behind_mm") s.frozen_behind_mm = v;
-    else if (key == "warmup_mm") s.warmup_mm = v;
-    else if (key == "measure_mm") s.measure_mm = v;
-    else if (key == "bin_mm") s.bin_mm = v;
-    else if (key == "stiffness_factor") s.stiffness_factor = v;
-    else if (key == "step_fraction") s.step_fraction = v;
-    else if (key == "particle_scale") s.particle_scale = v;
-    else if (key == "prefeed_s") s.prefeed_s = v;
-    else if (key == "capacity") s.capacity = int(v);
-    else if (key == "seed") s.seed = std::uint64_t(v);
-    else
-      throw std::invalid_argument("--window " + a + ": unknown key '" + key +
-                                  "' (width_mm, feed_height_mm, active_behind_mm, frozen_behind_mm, warmup_mm, "
-                                  "measure_mm, bin_mm, stiffness_factor, step_fraction, particle_scale, prefeed_s, "
-                                  "capacity, seed)");
+    const auto field = std::find_if(firmware::kWindowSettingFields.begin(), firmware::kWindowSettingFields.end(),
+                                    [&](const auto& f) { return key == f.name; });
+    const bool whole = v == std::floor(v);
+    if (field != firmware::kWindowSettingFields.end()) {
+      s.*field->member = v;
+    } else if (key == "capacity" && whole && v >= 0 && v <= 1e9) {
+      s.capacity = int(v);
+    } else if (key == "seed" && whole && v >= 0 && v < 1.8e19) {
+      s.seed = std::uint64_t(v);
+    } else if (key == "capacity" || key == "seed") {
+      throw std::invalid_argument("--window " + a + ": " + key + " must be a whole number >= 0");
+    } else {
+      std::string names;
+      for (const auto& f : firmware::kWindowSettingFields) names += std::string(f.name) + ", ";
+      throw std::invalid_argument("--window " + a + ": unknown key '" + key + "' (" + names + "capacity, seed)");
+    }
   }
   return s;
 }

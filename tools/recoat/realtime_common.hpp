@@ -15,7 +15,7 @@
 namespace recoat::cli {
 
 // The calibration shipped with the source (made by `recoat calibrate` from the design of
-// experiments in tools/calibration/run_doe.sh, docs/accuracy.md).
+// experiments, docs/accuracy.md).
 std::string shipped_calibration_path();
 
 // One layer's commands as options: --speed, --frequency, --amplitude, --thickness, --mix or

@@ -54,6 +54,13 @@ std::string joined(const std::set<std::string>& words) {
   return s;
 }
 
+// The event counts as one line, "not_finite 1, note 2", or "none".
+std::string events_text(const std::map<std::string, std::int64_t>& events) {
+  std::string ev;
+  for (const auto& [reason, n] : events) ev += (ev.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+  return ev.empty() ? "none" : ev;
+}
+
 // The chart: porosity ± sd per layer, joined; layers whose deadline was missed or that got
 // only the fitted tier marked apart, so a jump in the line can be told from a model fallback.
 // Returns false (nothing written) when no layer has a porosity: there is no range to draw.
@@ -93,9 +100,7 @@ bool write_chart(const std::string& path, const std::string& db, const std::stri
   if (!missed.points.empty()) chart.series.push_back(missed);
   if (!fitted.points.empty()) chart.series.push_back(fitted);
   chart.notes.push_back(std::to_string(layers.size()) + " layers from " + db + "; model " + joined(models));
-  std::string ev;
-  for (const auto& [reason, n] : events) ev += (ev.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-  chart.notes.push_back("events: " + (ev.empty() ? std::string("none") : ev));
+  chart.notes.push_back("events: " + events_text(events));
   if (any_gap) chart.notes.push_back("a gap in the line: a layer without a prediction (see the table)");
   try {
     sim::write_svg_chart(path, chart);
@@ -189,9 +194,7 @@ void add_report_command(CLI::App& app) {
                     l.deadline_met ? "met" : "MISSED", 1e3 * l.compute_s, l.thickness_mm, l.speed_mm_s,
                     l.message.empty() ? "" : "  -- ", l.message.c_str());
       }
-      std::string ev;
-      for (const auto& [reason, n] : events) ev += (ev.empty() ? "" : ", ") + reason + " " + std::to_string(n);
-      std::printf("events: %s\n", ev.empty() ? "none" : ev.c_str());
+      std::printf("events: %s\n", events_text(events).c_str());
       if (charted) std::printf("chart: %s\n", chart_path.c_str());
       else std::printf("chart: not written (no layer has a porosity)\n");
     } catch (const std::exception& e) {  // the chart could not be written

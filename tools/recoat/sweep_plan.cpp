@@ -99,19 +99,26 @@ SweepAxis parse_vary(const std::string& argument) {
   return axis;
 }
 
+std::optional<double> silica_mass_fraction_of_ratio(const std::string& ratio) {
+  const auto colon = ratio.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  const auto silica = parse_number(trim(ratio.substr(0, colon)));
+  const auto ceramsite = parse_number(trim(ratio.substr(colon + 1)));
+  if (!silica || !ceramsite || !(*silica >= 0) || !(*ceramsite >= 0) || !(*silica + *ceramsite > 0)) return std::nullopt;
+  return *silica / (*silica + *ceramsite);
+}
+
 SweepAxis ratio_axis(const std::string& list) {
   const std::string what = "--ratios " + list;
   SweepAxis axis;
   axis.key = "process.sand.silica_mass_fraction";
   std::set<std::string> seen;
   for (const auto& part : split_list(list, what)) {
-    const auto colon = part.find(':');
-    const auto silica = colon == std::string::npos ? std::nullopt : parse_number(trim(part.substr(0, colon)));
-    const auto ceramsite = colon == std::string::npos ? std::nullopt : parse_number(trim(part.substr(colon + 1)));
-    if (!silica || !ceramsite || *silica < 0 || *ceramsite < 0 || *silica + *ceramsite <= 0)
+    const auto silica_fraction = silica_mass_fraction_of_ratio(part);
+    if (!silica_fraction)
       throw std::invalid_argument(what + ": '" + part +
                                   "' is not silica:ceramsite parts by mass (two numbers >= 0, e.g. 3:7)");
-    const std::string fraction = sim::number_text(*silica / (*silica + *ceramsite));
+    const std::string fraction = sim::number_text(*silica_fraction);
     if (!seen.insert(fraction).second)
       throw std::invalid_argument(what + ": '" + part + "' is the same mass fraction as an earlier ratio");
     axis.values.push_back(fraction);

@@ -36,6 +36,9 @@ std::string resolve_sweep_key(const std::string& key);
 // "KEY=v1,v2,..." (--vary). Throws std::invalid_argument naming the argument for a missing '=',
 // an empty or repeated value, an unknown short name, or scene.seed (swept with --seeds).
 SweepAxis parse_vary(const std::string& argument);
+// "3:7" (silica:ceramsite parts by mass) -> 0.3; nothing unless two numbers >= 0 with a
+// positive sum. The one reading of a mixing ratio (--ratios here, --mix of predict and bench).
+std::optional<double> silica_mass_fraction_of_ratio(const std::string& ratio);
 // "1:9,3:7,5:5" (--ratios, silica:ceramsite by mass) -> process.sand.silica_mass_fraction
 // 0.1, 0.3, 0.5. Throws std::invalid_argument for a part that is not "a:b" with a, b >= 0,
 // a + b > 0.

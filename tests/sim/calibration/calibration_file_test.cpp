@@ -163,6 +163,37 @@ TEST_CASE("A calibration file of another format or model version is refused, nam
   CHECK_THAT(why, Catch::Contains("made for format_version 0"));
 }
 
+TEST_CASE("The full-engine points of a file of another model version or window can still be read", "[calibration]") {
+  // `recoat calibrate --points`: the points are the full engine's and outlive the reduced model.
+  TempDir dir;
+  const CalibrationRecord in = sample_record();
+  const std::string path = dir.file("other_model.json");
+  write_calibration_file(path, in);
+  edit_json(path, [](nlohmann::json& j) {
+    j["model_version"] = firmware::kRealtimeModelVersion + 1;
+    j["settings_hash"] = "0123456789abcdef";
+  });
+  REQUIRE_THROWS(read_calibration_file(path, in.settings));
+  const std::vector<CalibrationFilePoint> points = read_calibration_points(path);
+  REQUIRE(points.size() == in.points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    CHECK(points[i].validation == in.points[i].validation);
+    CHECK(points[i].point.porosity == in.points[i].point.porosity);
+    CHECK(points[i].point.porosity_sd == in.points[i].point.porosity_sd);
+    CHECK(points[i].point.seeds == in.points[i].point.seeds);
+    CHECK(points[i].point.commands.segments[0].speed_mm_s == in.points[i].point.commands.segments[0].speed_mm_s);
+    CHECK(points[i].point.commands.substrate == in.points[i].point.commands.substrate);
+  }
+  // Another layout is still refused: its points may mean something else.
+  edit_json(path, [](nlohmann::json& j) { j["format_version"] = 0; });
+  try {
+    read_calibration_points(path);
+    FAIL("a file of format_version 0 was read");
+  } catch (const std::runtime_error& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("made for format_version 0"));
+  }
+}
+
 TEST_CASE("A calibration fitted for other window settings is refused, naming both hashes", "[calibration]") {
   TempDir dir;
   const CalibrationRecord in = sample_record();

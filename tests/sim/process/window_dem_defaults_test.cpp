@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <iomanip>
 #include <stdexcept>
 
 using namespace recoat;
@@ -66,5 +67,9 @@ TEST_CASE("The window DEM's sand and machine are the default scene's", "[window_
   CHECK(core.slot_height_mm * 1e-3 == Approx(p.recoater.slot_height_m).epsilon(1e-12));
   CHECK(p.job_box.rough_floor);
   CHECK(core.floor_coverage == p.job_box.rough_floor_coverage);
+  // The rough floor's grains are the ceramsite's number-mean diameter (sim/process/recoating_run.cpp):
+  // a derived number, written out to 7 digits, hence 1e-6 rather than exact.
+  INFO("ceramsite number-mean diameter, m: " << std::setprecision(12) << particle_type(scene, "ceramsite").size.mean_m());
+  CHECK(core.floor_grain_diameter_mm * 1e-3 == Approx(particle_type(scene, "ceramsite").size.mean_m()).epsilon(1e-6));
   CHECK(-core.gravity_m_s2 == scene.effects.gravity_m_s2.z());
 }

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# `recoat calibrate --points` keeps its contract (docs/cli.md): it fits again on the full-engine
+# points a calibration file keeps, with no engine run, writes a calibration this build's
+# predictor loads, and its --json has the error keys outside checks read (grid and held-out rms,
+# one run and the seed mean, per point the mapped runs); --doe with --points, and a file that is
+# not a calibration, exit 2 naming the problem.
+# Usage: calibrate_cli_test.sh RECOAT SHIPPED_CALIBRATION
+set -euo pipefail
+recoat=$1
+shipped=$2
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+
+# One rolling candidate and two window seeds: 17 points x 2 runs, seconds.
+"$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 2 --out "$dir/cal" --json > "$dir/out.json"
+python3 - "$dir/out.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["window_seeds"] == 2, j["window_seeds"]
+for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
+    for answer in ("window_single_run", "window_seed_mean", "fitted"):
+        v = j[key][answer]
+        assert isinstance(v, float) and 0 <= v < 100, (key, answer, v)
+    # One run scatters about its seeds' mean: its rms error cannot be below the mean's.
+    assert j[key]["window_single_run"] >= j[key]["window_seed_mean"] - 1e-9, j[key]
+assert len(j["points"]) >= 7 and len(j["validation"]) >= 1
+for p in j["points"] + j["validation"]:
+    assert len(p["window_mapped_runs"]) == 2, p
+    assert p["single_run_rms_error_pp"] >= 0
+assert j["silica_rolling_friction"] == 0.1
+PY
+# The file it wrote is this build's: predict loads it.
+"$recoat" predict --calibration "$dir/cal/calibration.json" --json | grep -q '"fidelity": "window_dem"' ||
+  { echo "predict did not answer with the new calibration at window_dem"; exit 1; }
+
+set +e
+err=$("$recoat" calibrate --points "$shipped" --doe "$dir" 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "--doe with --points: exit $rc, expected 2"; exit 1; }
+grep -q -- "--doe and --points" <<<"$err" || { echo "--doe with --points: message was: $err"; exit 1; }
+echo '{"format_version": 1}' > "$dir/not_calibration.json"
+set +e
+err=$("$recoat" calibrate --points "$dir/not_calibration.json" 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] || { echo "a file without points was accepted"; exit 1; }
+grep -q "not_calibration.json" <<<"$err" || { echo "no points: message was: $err"; exit 1; }
+echo "ok"
