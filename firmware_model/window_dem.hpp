@@ -71,11 +71,11 @@ struct WindowSettings {
   double feed_height_mm = 0.6;    // sand column kept in the slot above its exit
   double active_behind_mm = 0.8;  // behind the blade's back face, grains still move
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
-  double warmup_mm = 1.0;         // travel per segment before measuring
+  double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
   double measure_mm = 2.0;        // travel per segment that is measured
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
   double stiffness_factor = 0.1;  // Young's modulus of the sand x this
-  double step_fraction = 0.25;    // time step / Rayleigh time of the smallest grain
+  double step_fraction = 0.3;     // time step / Rayleigh time of the smallest grain
   double particle_scale = 1.0;    // grain diameters x this (changes the gap / diameter ratio!)
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)

@@ -49,7 +49,7 @@ struct WindowVariant {
 std::vector<WindowVariant> window_variants(bool quick) {
   std::vector<WindowVariant> v;
   const firmware::WindowSettings base;
-  v.push_back({"window default (0.6 mm wide, E x 0.1, step 0.25, 2 mm measured)", base, -1});
+  v.push_back({"window default (0.6 mm wide, E x 0.1, step 0.3, 0.5 + 2 mm)", base, -1});
   if (quick) return v;
   auto with = [&](const char* name, auto change, double rolling = -1) {
     firmware::WindowSettings s = base;
