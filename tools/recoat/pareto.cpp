@@ -49,7 +49,12 @@ struct WindowVariant {
 std::vector<WindowVariant> window_variants(bool quick) {
   std::vector<WindowVariant> v;
   const firmware::WindowSettings base;
-  v.push_back({"window default (0.6 mm wide, E x 0.1, step 0.3, 0.5 + 2 mm)", base, -1});
+  // The default's label is written from its settings: a hand-written one went stale when the
+  // defaults changed.
+  char label[128];
+  std::snprintf(label, sizeof label, "window default (%g mm wide, E x %g, step %g, %g mm warm-up + %g mm measured)",
+                base.width_mm, base.stiffness_factor, base.step_fraction, base.warmup_mm, base.measure_mm);
+  v.push_back({label, base, -1});
   if (quick) return v;
   auto with = [&](const char* name, auto change, double rolling = -1) {
     firmware::WindowSettings s = base;
