@@ -139,6 +139,18 @@ TEST_CASE("a rerun resumes only with the same scene, overrides, axes and seeds",
   const auto seeds = plan_differences(stored, plan_identity(ratio_speed_plan(5)));
   REQUIRE(seeds.size() == 1);
   CHECK_THAT(seeds[0], Contains("seeds: 3 in the directory, 5 now"));
+  // More seeds alone grow the sweep (its runs kept); fewer, or more with anything else changed, do not.
+  CHECK(adds_seeds_only(stored, plan_identity(ratio_speed_plan(5))));
+  CHECK_FALSE(adds_seeds_only(plan_identity(ratio_speed_plan(5)), stored));
+  CHECK_FALSE(adds_seeds_only(stored, stored));
+  // ... because every run of the 3-seed plan is a run of the 5-seed plan, with the same file name.
+  const SweepPlan grown = ratio_speed_plan(5);
+  for (const SweepRun& run : plan.runs) {
+    const bool found = std::any_of(grown.runs.begin(), grown.runs.end(), [&](const SweepRun& g) {
+      return g.id == run.id && g.point == run.point && g.seed == run.seed && g.overrides == run.overrides;
+    });
+    CHECK(found);
+  }
   const SweepPlan other_scene = make_sweep_plan("elsewhere.toml", "[scene]\nname = \"u\"\n", {"process.layers=2"},
                                                 {ratio_axis("1:9,3:7"), speed_axis("120,160,200")}, 3, 10);
   const auto scene = plan_differences(stored, plan_identity(other_scene));
@@ -147,6 +159,9 @@ TEST_CASE("a rerun resumes only with the same scene, overrides, axes and seeds",
   const SweepPlan other_speeds = make_sweep_plan("scene.toml", "[scene]\nname = \"t\"\n", {"process.layers=2"},
                                                  {ratio_axis("1:9,3:7"), speed_axis("120,200")}, 3, 10);
   CHECK(plan_differences(stored, plan_identity(other_speeds)).size() == 1);
+  const SweepPlan other_speeds_more_seeds = make_sweep_plan(
+      "scene.toml", "[scene]\nname = \"t\"\n", {"process.layers=2"}, {ratio_axis("1:9,3:7"), speed_axis("120,200")}, 5, 10);
+  CHECK_FALSE(adds_seeds_only(stored, plan_identity(other_speeds_more_seeds)));
   // Finished runs are not redone.
   std::vector<bool> finished(plan.runs.size(), true);
   finished[4] = finished[17] = false;

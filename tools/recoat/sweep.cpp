@@ -154,7 +154,18 @@ std::string first_line_of(const std::string& path) {
   return line;
 }
 
-// plan.json: resume if it matches, refuse if not (unless --restart), write it if new.
+void write_plan_file(const SweepPlan& plan, const nlohmann::json& identity, const fs::path& dir) {
+  nlohmann::json columns = nlohmann::json::array();
+  for (const auto& a : plan.axes) columns.push_back({{"key", a.key}, {"column", a.column}, {"labels", a.labels}});
+  const nlohmann::json file = {{"identity", identity},
+                               {"scene_origin", plan.scene_origin},
+                               {"axes", columns},
+                               {"points", plan.points.size()},
+                               {"runs", plan.runs.size()}};
+  write_text_atomically((dir / "plan.json").string(), file.dump(1) + "\n");
+}
+
+// plan.json: resume if it matches (or only adds seeds), refuse if not (unless --restart), write it if new.
 void prepare_directory(const SweepPlan& plan, const SweepOptions& opt) {
   const fs::path dir(opt.out_dir);
   const fs::path plan_file = dir / "plan.json";
@@ -169,6 +180,14 @@ void prepare_directory(const SweepPlan& plan, const SweepOptions& opt) {
                      "); use --restart to start this directory afresh or --out another directory");
     }
     const auto differences = plan_differences(stored, identity);
+    if (adds_seeds_only(stored, identity)) {
+      // More seeds for a sweep that is otherwise the same: its runs are kept, the plan grows.
+      std::cerr << "sweep: " << opt.out_dir << " had " << stored.at("seeds").get<int>() << " seeds per point; "
+                << plan.seeds << " now (its finished runs are kept)\n";
+      write_plan_file(plan, identity, dir);
+      fs::create_directories(dir / "runs");
+      return;
+    }
     if (!differences.empty()) {
       std::string text;
       for (const auto& d : differences) text += "; " + d;
@@ -186,14 +205,7 @@ void prepare_directory(const SweepPlan& plan, const SweepOptions& opt) {
     }
   }
   fs::create_directories(dir / "runs");
-  nlohmann::json columns = nlohmann::json::array();
-  for (const auto& a : plan.axes) columns.push_back({{"key", a.key}, {"column", a.column}, {"labels", a.labels}});
-  const nlohmann::json file = {{"identity", identity},
-                               {"scene_origin", plan.scene_origin},
-                               {"axes", columns},
-                               {"points", plan.points.size()},
-                               {"runs", plan.runs.size()}};
-  write_text_atomically(plan_file.string(), file.dump(1) + "\n");
+  write_plan_file(plan, identity, dir);
 }
 
 std::string mean_sd_text(const QuantitySummary& q, const char* format) {

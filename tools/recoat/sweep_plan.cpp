@@ -242,6 +242,14 @@ std::vector<std::string> plan_differences(const nlohmann::json& stored, const nl
   return out;
 }
 
+bool adds_seeds_only(const nlohmann::json& stored, const nlohmann::json& current) {
+  if (!stored.contains("seeds") || !stored.at("seeds").is_number_integer() || !current.contains("seeds")) return false;
+  if (current.at("seeds").get<int>() <= stored.at("seeds").get<int>()) return false;
+  nlohmann::json grown = stored;
+  grown["seeds"] = current.at("seeds");
+  return plan_differences(grown, current).empty();
+}
+
 std::vector<std::size_t> runs_to_do(const SweepPlan& plan, const std::vector<bool>& finished) {
   if (finished.size() != plan.runs.size())
     throw std::invalid_argument("runs_to_do: " + std::to_string(finished.size()) + " flags for " +

@@ -94,6 +94,9 @@ nlohmann::json plan_identity(const SweepPlan& plan);
 // Empty if the two identities are the same sweep, else one line per difference, saying what
 // differs ("seeds: 5 in the directory, 3 now").
 std::vector<std::string> plan_differences(const nlohmann::json& stored, const nlohmann::json& current);
+// True if `current` is `stored` with more seeds and nothing else changed: run k of a point has
+// the same scene seed whatever the count, so the runs done are kept and only the new seeds run.
+bool adds_seeds_only(const nlohmann::json& stored, const nlohmann::json& current);
 
 // The runs of `plan` that still need doing, given which run files exist.
 std::vector<std::size_t> runs_to_do(const SweepPlan& plan, const std::vector<bool>& finished);
