@@ -23,6 +23,13 @@ for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
         assert isinstance(v, float) and 0 <= v < 100, (key, answer, v)
     # One run scatters about its seeds' mean: its rms error cannot be below the mean's.
     assert j[key]["window_single_run"] >= j[key]["window_seed_mean"] - 1e-9, j[key]
+    # The noise-corrected error is the seed mean's with the sampling noise taken out in
+    # quadrature: recomputed here from the keys beside it.
+    n = j[key]
+    for noise in ("engine_standard_error", "window_standard_error"):
+        assert isinstance(n[noise], float) and n[noise] > 0, (key, noise, n[noise])
+    expect = max(0.0, n["window_seed_mean"]**2 - n["engine_standard_error"]**2 - n["window_standard_error"]**2) ** 0.5
+    assert abs(n["window_noise_corrected"] - expect) < 1e-9, (key, n)
 assert len(j["points"]) >= 7 and len(j["validation"]) >= 1
 for p in j["points"] + j["validation"]:
     assert len(p["window_mapped_runs"]) == 2, p
