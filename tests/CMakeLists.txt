@@ -30,7 +30,8 @@ recoat_module_tests(bridge recoat_bridge)
 recoat_module_tests(sim recoat_sim nlohmann_json::nlohmann_json)
 recoat_module_tests(tools recoat_sim nlohmann_json::nlohmann_json)
 # The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there).
-file(GLOB recoat_sweep_logic CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/recoat/sweep_*.cpp)
+file(GLOB recoat_sweep_logic CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/recoat/sweep_*.cpp
+     ${PROJECT_SOURCE_DIR}/tools/recoat/read_number.cpp)
 if(TARGET tests_tools)
   target_sources(tests_tools PRIVATE ${recoat_sweep_logic})
   target_link_libraries(tests_tools PRIVATE MPI::MPI_CXX)  # sweep_mpi.cpp is among them

@@ -3,6 +3,7 @@
 // with --write-log writes it into an LCM log file with the timestamps real pace would have given,
 // without waiting: the build writes build/demo/demo_job.lcmlog this way for the README's replay.
 #include "tools/recoat/commands.hpp"
+#include "tools/recoat/read_number.hpp"
 
 #include "tools/demo_printer/demo_job.hpp"
 #include "tools/demo_printer/demo_printer.hpp"
@@ -19,31 +20,18 @@
 namespace recoat::cli {
 namespace {
 
-// Numbers are taken as text and read here, so that a malformed one exits with status 2 and a
-// reason naming the option, like every other bad input.
-long long parse_integer(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw std::invalid_argument(option + " " + text + ": expected an integer");
-  return v;
+// Numbers are taken as text and read with the one reading of read_number.hpp, so that a
+// malformed one exits with status 2 and a reason naming the option, like every other bad input.
+long long integer_option(const std::string& option, const std::string& text) {
+  const std::optional<long long> v = parse_integer(text);
+  if (!v) throw std::invalid_argument(option + " " + text + ": expected an integer");
+  return *v;
 }
 
-double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(option + " " + text + ": expected a finite number");
-  return v;
+double number_option(const std::string& option, const std::string& text) {
+  const std::optional<double> v = parse_number(text);
+  if (!v || !std::isfinite(*v)) throw std::invalid_argument(option + " " + text + ": expected a finite number");
+  return *v;
 }
 
 nlohmann::json bad_messages_json(const std::vector<demo::DemoEvent>& events) {
@@ -111,14 +99,14 @@ void add_demo_printer_command(CLI::App& app) {
         throw std::invalid_argument("--pace: --write-log writes real pace's timestamps without waiting");
       if (!to_log && start_opt->count() > 0)
         throw std::invalid_argument("--start-utime needs --write-log (published messages carry their publish time)");
-      const long long layers = parse_integer("--layers", opt->layers);
+      const long long layers = integer_option("--layers", opt->layers);
       if (layers < 1 || layers > 100000) throw std::invalid_argument("--layers " + opt->layers + ": expected 1 .. 100000");
       job.layers = static_cast<int>(layers);
       job.job_id = opt->job_id;
-      job.layer_cycle_s = parse_number("--cycle-s", opt->cycle_s);
-      pace = parse_number("--pace", opt->pace);
+      job.layer_cycle_s = number_option("--cycle-s", opt->cycle_s);
+      pace = number_option("--pace", opt->pace);
       if (!(pace > 0) || pace > 1e6) throw std::invalid_argument("--pace " + opt->pace + ": expected (0, 1e6]");
-      job.start_utime = start_opt->count() > 0 ? parse_integer("--start-utime", opt->start_utime) : demo::now_utime();
+      job.start_utime = start_opt->count() > 0 ? integer_option("--start-utime", opt->start_utime) : demo::now_utime();
       events = demo::make_demo_job(job);
     } catch (const std::exception& e) {
       report_error("demo-printer", e.what());

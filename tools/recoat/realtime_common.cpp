@@ -1,5 +1,6 @@
 // Shared pieces of the real-time commands (realtime_common.hpp).
 #include "tools/recoat/realtime_common.hpp"
+#include "tools/recoat/read_number.hpp"
 #include "tools/recoat/sweep_plan.hpp"
 
 #include "sim/calibration/calibration_file.hpp"
@@ -50,16 +51,9 @@ firmware::LayerCommands layer_commands(const CommandOptions& o) {
       std::istringstream in(o.segments[i]);
       std::string part;
       while (std::getline(in, part, ':')) {
-        std::size_t used = 0;
-        double x = 0;
-        try {
-          x = std::stod(part, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != part.size() || part.empty())
-          throw std::invalid_argument("--segments " + o.segments[i] + ": '" + part + "' is not a number");
-        v.push_back(x);
+        const std::optional<double> x = parse_number(part);
+        if (!x) throw std::invalid_argument("--segments " + o.segments[i] + ": '" + part + "' is not a number");
+        v.push_back(*x);
       }
       if (v.size() != 2 && v.size() != 4)
         throw std::invalid_argument("--segments " + o.segments[i] + ": expected LENGTH:SPEED or LENGTH:SPEED:FREQ:AMP");
@@ -74,15 +68,9 @@ firmware::WindowSettings window_settings(const std::vector<std::string>& assignm
   for (const std::string& a : assignments) {
     const auto eq = a.find('=');
     const std::string key = a.substr(0, eq), text = eq == std::string::npos ? "" : a.substr(eq + 1);
-    double v = 0;
-    std::size_t used = 0;
-    try {
-      v = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (eq == std::string::npos || text.empty() || used != text.size())
-      throw std::invalid_argument("--window " + a + ": expected KEY=NUMBER");
+    const std::optional<double> number = parse_number(text);
+    if (eq == std::string::npos || !number) throw std::invalid_argument("--window " + a + ": expected KEY=NUMBER");
+    const double v = *number;
     const auto field = std::find_if(firmware::kWindowSettingFields.begin(), firmware::kWindowSettingFields.end(),
                                     [&](const auto& f) { return key == f.name; });
     const bool whole = v == std::floor(v);

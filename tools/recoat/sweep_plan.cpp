@@ -1,5 +1,7 @@
 #include "tools/recoat/sweep_plan.hpp"
 
+#include "tools/recoat/read_number.hpp"
+
 #include "sim/output/number_text.hpp"
 
 #include <charconv>
@@ -52,14 +54,6 @@ std::vector<std::string> split_list(const std::string& list, const std::string& 
 std::string last_component(const std::string& key) {
   const auto dot = key.rfind('.');
   return dot == std::string::npos ? key : key.substr(dot + 1);
-}
-
-std::optional<double> parse_number(const std::string& text) {
-  double v = 0;
-  const char* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, v);
-  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
-  return v;
 }
 
 std::string point_id(std::size_t index) {
