@@ -52,7 +52,13 @@ struct CalibrateOptions {
   int window_seeds = 6;
   bool quick = false;
   bool json = false;
-  std::vector<double> rolling = {0.0, 0.05, 0.10, 0.15, 0.20, 0.30, 0.40, 0.50};
+  // The stand-in for the clumps' shape is a rolling friction on the silica spheres: the engine's
+  // own silica rolling friction, 0.05 (sim/scene/default_scene.toml, a DEM convention for
+  // near-spherical grains), plus what the shape adds, which is not negative. So no candidate is
+  // below 0.05. (0 was one until 2026-12-17: with 8 engine seeds it came out best by a residual
+  // 0.0002 below 0.15's, a difference far inside the noise, for a grain that would roll more
+  // freely than the sphere it stands in for.)
+  std::vector<double> rolling = {0.05, 0.10, 0.15, 0.20, 0.30, 0.40, 0.50};
 };
 
 struct BadInput : std::runtime_error {
@@ -498,7 +504,7 @@ void add_calibrate_command(CLI::App& app) {
                   "window DEM seeds per point, for the fit and the error report (default 6; --quick: 1)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--rolling", opt->rolling,
-                  "candidate silica rolling frictions for the window (default 0,0.05,0.1,0.15,0.2,0.3,0.4,0.5)")
+                  "candidate silica rolling frictions for the window (default 0.05,0.1,0.15,0.2,0.3,0.4,0.5)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 10.0));
   cmd->add_flag("--quick", opt->quick, "a tiny design (7 + 1 points, 1 seed, smaller job) to check the command works");
