@@ -48,7 +48,7 @@ struct CalibrateOptions {
   std::string doe_dir;
   std::string points_file;
   int jobs = 2;
-  int seeds = 6;
+  int seeds = 8;  // the shipped calibration's (its engine seed sd of 2-4 pp needs them)
   int window_seeds = 6;
   bool quick = false;
   bool json = false;
@@ -498,7 +498,7 @@ void add_calibrate_command(CLI::App& app) {
                   "running the design");
   cmd->add_option("--jobs", opt->jobs, "full-engine runs at once when running the design (default 2)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--seeds", opt->seeds, "full-engine seeds per design point when running the design (default 6)")
+  cmd->add_option("--seeds", opt->seeds, "full-engine seeds per design point when running the design (default 8)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--window-seeds", opt->window_seeds,
                   "window DEM seeds per point, for the fit and the error report (default 6; --quick: 1)")
