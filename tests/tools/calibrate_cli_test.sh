@@ -30,6 +30,15 @@ for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
         assert isinstance(n[noise], float) and n[noise] > 0, (key, noise, n[noise])
     expect = max(0.0, n["window_seed_mean"]**2 - n["engine_standard_error"]**2 - n["window_standard_error"]**2) ** 0.5
     assert abs(n["window_noise_corrected"] - expect) < 1e-9, (key, n)
+    # Both standard errors, recomputed from the points they summarise (the engine's sd and seeds,
+    # the window's mapped runs): rms over the points of sd / sqrt(count), in pp.
+    import statistics
+    rows = j["points"] if key == "grid_rms_error_pp" else j["validation"]
+    se_e = (sum((100 * p["porosity_sd"]) ** 2 / p["seeds"] for p in rows) / len(rows)) ** 0.5
+    se_w = (sum((100 * statistics.stdev(p["window_mapped_runs"])) ** 2 / len(p["window_mapped_runs"])
+                for p in rows) / len(rows)) ** 0.5
+    assert abs(n["engine_standard_error"] - se_e) < 1e-9, (key, n["engine_standard_error"], se_e)
+    assert abs(n["window_standard_error"] - se_w) < 1e-9, (key, n["window_standard_error"], se_w)
 assert len(j["points"]) >= 7 and len(j["validation"]) >= 1
 for p in j["points"] + j["validation"]:
     assert len(p["window_mapped_runs"]) == 2, p

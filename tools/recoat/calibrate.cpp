@@ -15,6 +15,7 @@
 
 #include "firmware_model/calibration_fit.hpp"
 #include "firmware_model/realtime_predictor.hpp"
+#include "sim/analysis/statistics.hpp"
 #include "sim/calibration/calibration_file.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/scene/short_default.hpp"
@@ -303,49 +304,42 @@ double rms_pp(const std::vector<Row>& rows, Answer answer) {
 }
 
 // The sampling noise in the seed-mean comparison, pp, rms over the rows: the engine's standard
-// error (its seed sd / sqrt(seeds)) and the window's (the sd of its mapped runs / sqrt(runs)).
-// Both sides are means of a few runs on a small measured region, so even a model whose expected
-// answer were the engine's would show about sqrt(engine^2 + window^2) here.
+// error (its seed sd / sqrt(seeds)) and the window's (the sample sd of its mapped runs /
+// sqrt(runs)). Both sides are means of a few runs on a small measured region, so even a model
+// whose expected answer were the engine's would show about sqrt(engine^2 + window^2) here.
+// `window_corrected_pp` is the seed mean's rms with both taken out in quadrature (0 if the noise
+// explains it all): the window's own error.
 struct SamplingNoise {
-  double engine_pp = 0, window_pp = 0;
+  double engine_pp = std::nan(""), window_pp = std::nan(""), window_corrected_pp = std::nan("");
 };
-SamplingNoise sampling_noise_pp(const std::vector<Row>& rows) {
+SamplingNoise sampling_noise(const std::vector<Row>& rows) {
   SamplingNoise n;
-  if (rows.empty()) return {std::nan(""), std::nan("")};
+  if (rows.empty()) return n;
+  double engine = 0, window = 0;
   for (const auto& r : rows) {
-    const double se_e = r.doe->point.seeds > 0 ? r.doe->point.porosity_sd / std::sqrt(double(r.doe->point.seeds)) : 0.0;
+    const auto& pt = r.doe->point;
+    const double se_e = pt.seeds > 0 ? pt.porosity_sd / std::sqrt(double(pt.seeds)) : 0.0;
     const std::size_t k = r.window_mapped_runs.size();
-    double var_w = 0;
-    if (k > 1) {
-      double mean = 0;
-      for (double m : r.window_mapped_runs) mean += m / double(k);
-      for (double m : r.window_mapped_runs) var_w += (m - mean) * (m - mean) / double(k - 1);
-    }
-    n.engine_pp += 1e4 * se_e * se_e;
-    n.window_pp += k > 0 ? 1e4 * var_w / double(k) : 0.0;
+    const double se_w = k > 1 ? sim::sample_standard_deviation(r.window_mapped_runs) / std::sqrt(double(k)) : 0.0;
+    engine += 1e4 * se_e * se_e;
+    window += 1e4 * se_w * se_w;
   }
-  n.engine_pp = std::sqrt(n.engine_pp / double(rows.size()));
-  n.window_pp = std::sqrt(n.window_pp / double(rows.size()));
-  return n;
-}
-
-// The window's expected answer against the engine's, with the sampling noise of both taken out
-// in quadrature from the seed mean's rms (0 if the noise explains it all): the model's own error.
-double noise_corrected_pp(const std::vector<Row>& rows) {
+  n.engine_pp = std::sqrt(engine / double(rows.size()));
+  n.window_pp = std::sqrt(window / double(rows.size()));
   const double m = rms_pp(rows, Answer::window_seed_mean);
-  const SamplingNoise n = sampling_noise_pp(rows);
-  return std::sqrt(std::max(0.0, m * m - n.engine_pp * n.engine_pp - n.window_pp * n.window_pp));
+  n.window_corrected_pp = std::sqrt(std::max(0.0, m * m - n.engine_pp * n.engine_pp - n.window_pp * n.window_pp));
+  return n;
 }
 
 json rms_json(const std::vector<Row>& rows) {
   auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  const SamplingNoise noise = sampling_noise_pp(rows);
+  const SamplingNoise noise = sampling_noise(rows);
   return {{"window_single_run", finite_or_null(rms_pp(rows, Answer::window_single_run))},
           {"window_seed_mean", finite_or_null(rms_pp(rows, Answer::window_seed_mean))},
           {"fitted", finite_or_null(rms_pp(rows, Answer::fitted))},
           {"engine_standard_error", finite_or_null(noise.engine_pp)},
           {"window_standard_error", finite_or_null(noise.window_pp)},
-          {"window_noise_corrected", finite_or_null(noise_corrected_pp(rows))}};
+          {"window_noise_corrected", finite_or_null(noise.window_corrected_pp)}};
 }
 
 void print_rows(const char* title, const std::vector<Row>& rows) {
@@ -472,11 +466,11 @@ int run_calibrate(const CalibrateOptions& opt) {
               window_seeds, rms_pp(fit_rows, Answer::window_single_run), rms_pp(fit_rows, Answer::window_seed_mean),
               rms_pp(fit_rows, Answer::fitted), rms_pp(validation_rows, Answer::window_single_run),
               rms_pp(validation_rows, Answer::window_seed_mean), rms_pp(validation_rows, Answer::fitted));
-  const SamplingNoise grid_noise = sampling_noise_pp(fit_rows), held_noise = sampling_noise_pp(validation_rows);
+  const SamplingNoise grid_noise = sampling_noise(fit_rows), held_noise = sampling_noise(validation_rows);
   std::printf("sampling noise in the seed mean, pp (engine / window standard error): grid %.2f / %.2f, held out "
               "%.2f / %.2f; the window's own error with it taken out: grid %.2f, held out %.2f\n",
               grid_noise.engine_pp, grid_noise.window_pp, held_noise.engine_pp, held_noise.window_pp,
-              noise_corrected_pp(fit_rows), noise_corrected_pp(validation_rows));
+              grid_noise.window_corrected_pp, held_noise.window_corrected_pp);
   std::printf("fitted tier residual sd %.4f\n", cal.fitted_residual_sd);
   std::printf("wrote %s (window runs %.1f s)\n", file.c_str(), report.window_seconds);
   return 0;

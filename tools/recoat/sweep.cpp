@@ -179,7 +179,6 @@ void prepare_directory(const SweepPlan& plan, const SweepOptions& opt) {
       throw BadInput(plan_file.string() + " cannot be read (" + e.what() +
                      "); use --restart to start this directory afresh or --out another directory");
     }
-    const auto differences = plan_differences(stored, identity);
     if (adds_seeds_only(stored, identity)) {
       // More seeds for a sweep that is otherwise the same: its runs are kept, the plan grows.
       std::cerr << "sweep: " << opt.out_dir << " had " << stored.at("seeds").get<int>() << " seeds per point; "
@@ -188,6 +187,7 @@ void prepare_directory(const SweepPlan& plan, const SweepOptions& opt) {
       fs::create_directories(dir / "runs");
       return;
     }
+    const auto differences = plan_differences(stored, identity);
     if (!differences.empty()) {
       std::string text;
       for (const auto& d : differences) text += "; " + d;
