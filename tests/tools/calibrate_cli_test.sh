@@ -45,6 +45,17 @@ for p in j["points"] + j["validation"]:
     assert p["single_run_rms_error_pp"] >= 0
 assert j["silica_rolling_friction"] == 0.1
 PY
+# The map study reads this output: with K = 1 its least-squares map on the single runs is the
+# calibration's own map (the raw runs recovered through that map, refitted the same way).
+study=$(python3 "$(dirname "$0")/../../tools/calibration/window_map_study.py" "$dir/out.json")
+python3 - "$dir/out.json" "$study" <<'PY'
+import json, re, sys
+j = json.load(open(sys.argv[1]))
+m = re.search(r"^1 \| (-?[\d.]+) \+ (-?[\d.]+) x window", sys.argv[2], re.M)
+assert m, sys.argv[2]
+assert abs(float(m[1]) - j["window_offset"]) < 6e-4 and abs(float(m[2]) - j["window_scale"]) < 6e-4, (m.groups(), j["window_offset"], j["window_scale"])
+assert "map with command terms" in sys.argv[2], sys.argv[2]
+PY
 # The file it wrote is this build's: predict loads it.
 "$recoat" predict --calibration "$dir/cal/calibration.json" --json | grep -q '"fidelity": "window_dem"' ||
   { echo "predict did not answer with the new calibration at window_dem"; exit 1; }
