@@ -29,7 +29,8 @@ target_compile_options(tests_msgs PRIVATE -Wno-maybe-uninitialized)
 recoat_module_tests(bridge recoat_bridge)
 recoat_module_tests(sim recoat_sim nlohmann_json::nlohmann_json)
 recoat_module_tests(tools recoat_sim nlohmann_json::nlohmann_json)
-# The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there).
+# The sweep's pure logic lives beside the command (tools/recoat/sweep_*.cpp, no CLI11 there),
+# with the option-text number reading it uses (read_number.cpp).
 file(GLOB recoat_sweep_logic CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/recoat/sweep_*.cpp
      ${PROJECT_SOURCE_DIR}/tools/recoat/read_number.cpp)
 if(TARGET tests_tools)
