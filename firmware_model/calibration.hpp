@@ -22,7 +22,9 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //  2: the window measures the deposit its segment lays (bins from the blade's back face, the
 //     drop line run past them; window_dem.cpp), where 1 measured from the drop line at the
 //     warm-up's end, bed laid before the warm-up.
-inline constexpr int kRealtimeModelVersion = 2;
+//  3: grains behind the blade move for a time (active_behind_ms, 10 ms), not a distance (0.8 mm,
+//     4 ms at 200 mm/s: grains froze before they had fallen to the bed).
+inline constexpr int kRealtimeModelVersion = 3;
 
 // Basis of the fitted tier: porosity = sum_k c_k * phi_k(commands).
 inline constexpr int kFitTerms = 6;

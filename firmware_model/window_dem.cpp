@@ -63,6 +63,10 @@ inline double nearest_image(double dx, double W) {
   return dx;
 }
 
+// The fastest speed check_commands lets through (predictor.cpp): the grid must hold the active
+// stretch at it.
+constexpr double kMaxCommandSpeed_mm_s = 1000;
+
 enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
@@ -90,7 +94,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   };
   positive(s.width_mm, "width_mm");
   positive(s.feed_height_mm, "feed_height_mm");
-  positive(s.active_behind_mm, "active_behind_mm");
+  positive(s.active_behind_ms, "active_behind_ms");
   positive(s.frozen_behind_mm, "frozen_behind_mm");
   positive(s.measure_mm, "measure_mm");
   positive(s.bin_mm, "bin_mm");
@@ -147,7 +151,8 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   cell_x_m_ = width_m_ / cells_x_;
   // Along y: from behind the frozen zone to the pile's front; along z: the platform of two
   // stacked layers up to the feed column's top. Sizes fixed at construction (max thickness 1 mm).
-  behind_m_ = (sand.blade_thickness_mm + s.active_behind_mm + s.frozen_behind_mm) * 1e-3 + 2 * cell_m_;
+  behind_m_ = (sand.blade_thickness_mm + kMaxCommandSpeed_mm_s * s.active_behind_ms * 1e-3 + s.frozen_behind_mm) * 1e-3 +
+              2 * cell_m_;
   ahead_m_ = (sand.slot_width_mm + 2.5) * 1e-3;
   cells_y_ = int(std::ceil((behind_m_ + ahead_m_) / cell_m_)) + 1;
   bottom_m_ = -2.2e-3 - 2 * cell_m_;  // below two 1 mm layers
@@ -519,7 +524,7 @@ void WindowDem::integrate(double dt) noexcept {
 // keep their order, and the contact springs are renumbered with them.
 double WindowDem::freeze_line_y() const noexcept {
   const double y_back = cruise_y_ - sand_.blade_thickness_mm * 1e-3;  // the blade's back face
-  return y_back - settings_.active_behind_mm * 1e-3;
+  return y_back - active_m_;
 }
 
 double WindowDem::drop_line_y() const noexcept { return freeze_line_y() - settings_.frozen_behind_mm * 1e-3; }
@@ -596,16 +601,20 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
   const double d = sand_.mean_diameter_mm * settings_.particle_scale;
   const double grain_mm3 = kPi / 6 * d * d * d;
   const double h = c.thickness_mm;
-  const double volume_mm3 = settings_.width_mm *
-                            (sand_.slot_width_mm * (sand_.slot_height_mm + settings_.feed_height_mm) +
-                             1.5 * (sand_.slot_height_mm + h) + settings_.active_behind_mm * h);
-  const double grains = 0.5 * volume_mm3 / grain_mm3;
-  double seconds = settings_.prefeed_s;
+  auto grains = [&](double active_mm) {
+    const double volume_mm3 = settings_.width_mm *
+                              (sand_.slot_width_mm * (sand_.slot_height_mm + settings_.feed_height_mm) +
+                               1.5 * (sand_.slot_height_mm + h) + active_mm * h);
+    return 0.5 * volume_mm3 / grain_mm3;
+  };
+  double particle_seconds = grains(0.0) * settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
-    seconds += (settings_.warmup_mm + settings_.measure_mm + settings_.active_behind_mm + settings_.frozen_behind_mm) / v;
+    const double active_mm = v * settings_.active_behind_ms * 1e-3;
+    particle_seconds +=
+        grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + active_mm + settings_.frozen_behind_mm) / v;
   }
-  return grains * seconds / dt_;
+  return particle_seconds / dt_;
 }
 
 WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_friction,
@@ -696,6 +705,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   // Prefeed: the recoater vibrates at its start, building the pile (the full engine's prefeed).
   cruise_y_ = 0;
   const CommandSegment& first = c.segments[0];
+  active_m_ = first.speed_mm_s * 1e-3 * settings_.active_behind_ms * 1e-3;
   bins_in_segment_ = 0;
   while (time_s_ < settings_.prefeed_s && !overflow_ && !diverged_) {
     if (out_of_time()) { stopped = true; break; }
@@ -711,6 +721,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     const CommandSegment& seg = c.segments[s];
     const double v = seg.speed_mm_s * 1e-3, f = seg.frequency_Hz, a = seg.amplitude_mm * 1e-3;
     const double start_y = cruise_y_;
+    active_m_ = v * settings_.active_behind_ms * 1e-3;
     // Warm-up: the pile adapts to the new commands; nothing is measured.
     while (cruise_y_ - start_y < settings_.warmup_mm * 1e-3 && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
@@ -720,7 +731,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // Measure the deposit this segment lays: the bins begin at the blade's back face as the
     // warm-up ends (what lies behind it was laid earlier), and the segment's commands go on
     // until the drop line has passed the last bin, the measured stretch plus the active and
-    // frozen stretches (1.2 mm by default) further, so that every measured grain was laid and
+    // frozen stretches (2 mm at 160 mm/s by default) further, so that every measured grain was laid and
     // settled under these commands. (Until model version 2 the bins began at the drop line,
     // 1.5 mm further back: the measured stretch was laid from before the warm-up;
     // docs/accuracy.md, "Where the window measures".)

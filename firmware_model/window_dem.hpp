@@ -15,7 +15,7 @@
 //  - Hertz-Mindlin contacts and the constant-directional-torque rolling friction on the same
 //    contact-law headers as the full engine (firmware_model/contact/), with the Young's modulus
 //    softened by `stiffness_factor` and the step at `step_fraction` of the Rayleigh time.
-// Grains left more than `active_behind_mm` behind the blade are frozen (fixed, still touched
+// Grains that left the blade's back face more than `active_behind_ms` of travel ago are frozen (fixed, still touched
 // by the active grains), and further back they are measured and dropped: the window's cost does
 // not grow with the pass length. A segment of constant commands is simulated over
 // warmup + measure millimetres of travel, its steady state; the layer's porosity is measured in
@@ -69,7 +69,12 @@ struct SandAndMachine {
 struct WindowSettings {
   double width_mm = 0.6;          // periodic width across the bed (4 mean diameters)
   double feed_height_mm = 0.6;    // sand column kept in the slot above its exit
-  double active_behind_mm = 0.8;  // behind the blade's back face, grains still move
+  // Behind the blade's back face grains still move for this long (the stretch is speed x this):
+  // a grain lifted to the blade's edge takes about 4.5 ms to fall the 0.1 mm to the bed, and
+  // 10 ms gives the window 85 % of the full engine's speed response where the 0.8 mm of model
+  // version 2 (4 ms at 200 mm/s) gave 55 % (docs/accuracy.md). The cost per segment is the
+  // same at every speed.
+  double active_behind_ms = 10.0;
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
   double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
   double measure_mm = 2.0;        // travel per segment that is measured
@@ -94,7 +99,7 @@ struct WindowSettingField {
 inline constexpr std::array<WindowSettingField, 11> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
-    {"active_behind_mm", &WindowSettings::active_behind_mm},
+    {"active_behind_ms", &WindowSettings::active_behind_ms},
     {"frozen_behind_mm", &WindowSettings::frozen_behind_mm},
     {"warmup_mm", &WindowSettings::warmup_mm},
     {"measure_mm", &WindowSettings::measure_mm},
@@ -193,6 +198,7 @@ class WindowDem {
   std::vector<int> cell_head_, next_in_cell_, cell_of_;
   int cells_x_ = 0, cells_y_ = 0, cells_z_ = 0;
   double cell_m_ = 0, cell_x_m_ = 0, width_m_ = 0, grid_y0_ = 0;
+  double active_m_ = 0;  // this segment's active stretch: its speed x active_behind_ms
   double behind_m_ = 0, ahead_m_ = 0, bottom_m_ = 0;
   // Pairs within the Verlet distance at the last list build, i < j.
   std::vector<int> pair_i_, pair_j_;

@@ -94,7 +94,7 @@ TEST_CASE("The window measures the deposit its pass lays, however far back grain
   // measures a laid layer: the same band as the default (0.5-0.95 holds every layer of the
   // hard cases below at the default 0.28 mm; 0.99 does not).
   WindowSettings s = quick_settings();
-  s.active_behind_mm = 3.0;
+  s.active_behind_ms = 18.75;  // 3 mm at 160 mm/s
   WindowDem w(SandAndMachine{}, s);
   const WindowResult r = run(w, commands(160));
   REQUIRE(r.error == PredictError::none);
