@@ -23,7 +23,9 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     drop line run past them; window_dem.cpp), where 1 measured from the drop line at the
 //     warm-up's end, bed laid before the warm-up.
 //  3: grains behind the blade move for a time (active_behind_ms, 10 ms), not a distance (0.8 mm,
-//     4 ms at 200 mm/s: grains froze before they had fallen to the bed).
+//     4 ms at 200 mm/s: grains froze before they had fallen to the bed), and the hopper is fed at
+//     a rate in time (feed_trials_per_mm2_us), where 1 and 2 fed 8 trials at each rebuild of the
+//     contact list (so a wider skin, a smaller step or a wider window fed less sand).
 inline constexpr int kRealtimeModelVersion = 3;
 
 // Basis of the fitted tier: porosity = sum_k c_k * phi_k(commands).

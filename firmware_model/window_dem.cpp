@@ -82,7 +82,9 @@ std::uint64_t WindowSettings::hash() const {
   };
   for (const WindowSettingField& f : kWindowSettingFields) mix(&(this->*f.member), sizeof(double));
   mix(&capacity, sizeof capacity);
-  mix(&seed, sizeof seed);
+  // Not the seed (since model version 3): it draws one sample of the same model, and a
+  // calibration fitted on seeds 1..6 holds for seed 7 as for seed 1 (so `recoat predict --window
+  // seed=K` and an average over seeds can use the shipped calibration).
   return h;
 }
 
@@ -94,6 +96,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   };
   positive(s.width_mm, "width_mm");
   positive(s.feed_height_mm, "feed_height_mm");
+  positive(s.feed_trials_per_mm2_us, "feed_trials_per_mm2_us");
   positive(s.active_behind_ms, "active_behind_ms");
   positive(s.frozen_behind_mm, "frozen_behind_mm");
   positive(s.measure_mm, "measure_mm");
@@ -118,7 +121,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   if (s.measure_mm / s.bin_mm > 4096) throw std::invalid_argument("window settings: more than 4096 bins");
   const std::size_t n = std::size_t(s.capacity);
   for (auto* a : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &wx_, &wy_, &wz_, &fx_, &fy_, &fz_, &tx_, &ty_, &tz_, &radius_,
-                  &inv_mass_, &inv_inertia_})
+                  &mass_, &inv_mass_, &inv_inertia_})
     a->assign(n, 0.0);
   material_.assign(n, 0);
   state_.assign(n, 0);
@@ -140,10 +143,12 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
 
   // The grid: cells at least one largest diameter wide, across the whole periodic width when it
   // holds fewer than three (so no pair is found twice through the wrap).
-  // Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt when a grain
-  // has moved half the skin (the usual rule, e.g. Allen & Tildesley, Computer Simulation of
-  // Liquids, 2nd ed. 2017, §5.3). 0.15 of the largest diameter.
-  skin_m_ = 0.15 * d_max_mm * 1e-3;
+  // Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt before two
+  // grains' moves can add up to the skin (list_may_miss_contact; Allen & Tildesley, Computer
+  // Simulation of Liquids, 2nd ed. 2017, §5.3). 0.25 of the largest diameter: of 0.15, 0.2,
+  // 0.25, 0.3 and 0.35 the fastest at 120-200 mm/s (docs/accuracy.md, "Paying for the
+  // settling"); the skin changes which pairs are listed, never which touch.
+  skin_m_ = 0.25 * d_max_mm * 1e-3;
   cell_m_ = (d_max_mm * 1e-3 + skin_m_) * 1.0001;
   width_m_ = s.width_mm * 1e-3;
   cells_x_ = int(std::floor(width_m_ / cell_m_));
@@ -168,6 +173,13 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   const double rho_min = std::min(sand.silica_density_kg_m3, sand.ceramsite_density_kg_m3);
   dt_ = s.step_fraction * contact::rayleigh_time(r_min, rho_min, sand.youngs_modulus_Pa * s.stiffness_factor,
                                                  sand.poisson_ratio);
+  // The feed's trials per step: its rate over the top band of the slot (the width across, the
+  // slot less a largest grain along y, as feed() draws them).
+  const double band_mm2 = s.width_mm * std::max(0.0, sand.slot_width_mm - d_max_mm);
+  feed_trials_per_step_ = s.feed_trials_per_mm2_us * band_mm2 * dt_ * 1e6;
+  if (feed_trials_per_step_ > 64)
+    throw std::invalid_argument("window settings: feed_trials_per_mm2_us = " + std::to_string(s.feed_trials_per_mm2_us) +
+                                " gives more than 64 feed trials a step");
   // Pair laws: grain-grain (the same for both sands but for rolling friction, set per run) and
   // grain-steel.
   const double E = sand.youngs_modulus_Pa * s.stiffness_factor, nu = sand.poisson_ratio;
@@ -211,6 +223,7 @@ int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t m
   state_[i] = state;
   const double rho = material == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
   const double m = rho * 4.0 / 3.0 * kPi * r * r * r;
+  mass_[i] = state == kMobile ? m : 0.0;
   inv_mass_[i] = state == kMobile ? 1.0 / m : 0.0;
   inv_inertia_[i] = state == kMobile ? 1.0 / (0.4 * m * r * r) : 0.0;
   for (int k = 0; k < kSlots; ++k) slot_partner_[std::size_t(i) * kSlots + k] = -1;
@@ -329,7 +342,12 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
   const double d_max = sand_.max_diameter_mm * 1e-3 * settings_.particle_scale;
   const double y0 = y_front + 0.5 * d_max, y1 = y_front + sand_.slot_width_mm * 1e-3 - 0.5 * d_max;
   const double z_top = (sand_.slot_height_mm + settings_.feed_height_mm) * 1e-3;
-  for (int trial = 0; trial < 8; ++trial) {
+  // Trials at a fixed rate in time and over the band's area (feed_trials_per_mm2_us), owed since
+  // the last call: the sand fed does not depend on how often the contact list is rebuilt (it
+  // did until model version 3, 8 trials a rebuild), nor on the time step or the width.
+  const int trials = int(feed_trials_owed_);
+  feed_trials_owed_ -= trials;
+  for (int trial = 0; trial < trials; ++trial) {
     const double d = draw_diameter_m(), r = 0.5 * d;
     const double x = uniform() * width_m_, y = y0 + uniform() * (y1 - y0), z = z_top - r - uniform() * 0.5 * d_max;
     const std::uint8_t mat = uniform() < silica_number_fraction_ ? kSilica : kCeramsite;
@@ -345,6 +363,11 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
   }
 }
 
+// Each pair is found once: a sphere's own cell gives the partners of higher index, and of the
+// neighbour cells only the "forward" half (dz > 0, or dz = 0 and dy > 0, or dz = dy = 0 and
+// dx > 0) is searched, with every sphere in it (the usual half-shell stencil, e.g. Allen &
+// Tildesley 2017, §5.3.2). Pairs are stored lower index first, the order the springs use.
+// Two fixed spheres exert nothing on each other and are not listed.
 void WindowDem::find_pairs() noexcept {
   pairs_ = 0;
   for (int i = 0; i < count_; ++i) {
@@ -352,32 +375,35 @@ void WindowDem::find_pairs() noexcept {
     built_y_[i] = y_[i];
     built_z_[i] = z_[i];
   }
-  max_move2_ = 0;
+  max_move2_ = second_move2_ = 0;
   const int cap = int(pair_i_.size());
+  const int dx_lo = cells_x_ == 1 ? 0 : -1, dx_hi = cells_x_ == 1 ? 0 : 1;
   for (int i = 0; i < count_; ++i) {
     const int c = cell_of_[i];
     const int cx = c % cells_x_, cy = (c / cells_x_) % cells_y_, cz = c / (cells_x_ * cells_y_);
     const bool fixed_i = state_[i] != kMobile;
-    for (int dz = -1; dz <= 1; ++dz) {
+    const double xi = x_[i], yi = y_[i], zi = z_[i], ri = radius_[i] + skin_m_;
+    for (int dz = 0; dz <= 1; ++dz) {
       const int nz = cz + dz;
-      if (nz < 0 || nz >= cells_z_) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
+      if (nz >= cells_z_) continue;
+      for (int dy = (dz == 0 ? 0 : -1); dy <= 1; ++dy) {
         const int ny = cy + dy;
         if (ny < 0 || ny >= cells_y_) continue;
-        for (int dx = (cells_x_ == 1 ? 0 : -1); dx <= (cells_x_ == 1 ? 0 : 1); ++dx) {
+        for (int dx = (dz == 0 && dy == 0 ? 0 : dx_lo); dx <= dx_hi; ++dx) {
+          const bool own_cell = dz == 0 && dy == 0 && dx == 0;
           const int nx = (cx + dx + cells_x_) % cells_x_;
           for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
-            if (j <= i) continue;
+            if (own_cell && j <= i) continue;
             if (fixed_i && state_[j] != kMobile) continue;
-            const double ddx = nearest_image(x_[i] - x_[j], width_m_);
-            const double ddy = y_[i] - y_[j], ddz = z_[i] - z_[j], rr = radius_[i] + radius_[j] + skin_m_;
+            const double ddx = nearest_image(xi - x_[j], width_m_);
+            const double ddy = yi - y_[j], ddz = zi - z_[j], rr = ri + radius_[j];
             if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
             if (pairs_ >= cap) {
               overflow_ = true;
               return;
             }
-            pair_i_[pairs_] = i;
-            pair_j_[pairs_] = j;
+            pair_i_[pairs_] = std::min(i, j);
+            pair_j_[pairs_] = std::max(i, j);
             ++pairs_;
           }
         }
@@ -416,7 +442,7 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
   const double g = sand_.gravity_m_s2;
   for (int i = 0; i < count_; ++i) {
     fx_[i] = fy_[i] = tx_[i] = ty_[i] = tz_[i] = 0;
-    fz_[i] = inv_mass_[i] > 0 ? -g / inv_mass_[i] : 0.0;
+    fz_[i] = -g * mass_[i];
   }
 
   // Sphere-sphere contacts.
@@ -424,17 +450,18 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
     const int i = pair_i_[k], j = pair_j_[k];
     const double dx = nearest_image(x_[j] - x_[i], width_m_);
     const V3 d(dx, y_[j] - y_[i], z_[j] - z_[i]);
-    const double dist = d.norm();
     const double ri = radius_[i], rj = radius_[j];
+    // Most listed pairs are within the skin but apart: test before taking the square root.
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= (ri + rj) * (ri + rj) || dist2 <= 0) continue;
+    const double dist = std::sqrt(dist2);
     const double overlap = ri + rj - dist;
-    if (overlap <= 0 || dist <= 0) continue;
-    const V3 n = d / dist;  // from i to j
+    const V3 n = d * (1.0 / dist);  // from i to j
     const V3 wi(wx_[i], wy_[i], wz_[i]), wj(wx_[j], wy_[j], wz_[j]);
     const V3 vi(vx_[i], vy_[i], vz_[i]), vj(vx_[j], vy_[j], vz_[j]);
     // Velocity of i relative to j at the contact point.
     const V3 v_rel = (vi + wi.cross(ri * n)) - (vj + wj.cross(-rj * n));
-    const double mi = inv_mass_[i] > 0 ? 1.0 / inv_mass_[i] : 0.0;
-    const double mj = inv_mass_[j] > 0 ? 1.0 / inv_mass_[j] : 0.0;
+    const double mi = mass_[i], mj = mass_[j];  // 0 for a fixed sphere
     const double m_eff = (mi > 0 && mj > 0) ? mi * mj / (mi + mj) : std::max(mi, mj);
     const double r_eff = ri * rj / (ri + rj);
     double* xi_p = pair_spring(i, j);
@@ -458,7 +485,7 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
   for (int i = 0; i < count_; ++i) {
     if (state_[i] != kMobile) continue;
     const double r = radius_[i];
-    const double m = 1.0 / inv_mass_[i];
+    const double m = mass_[i];
     for (int w = 0; w < kWalls; ++w) {
       double dy = 0, dz = 0;
       V3 wall_v(0, 0, 0);
@@ -514,7 +541,15 @@ void WindowDem::integrate(double dt) noexcept {
     else if (x_[i] >= width_m_) x_[i] -= width_m_;
     const double mx = nearest_image(x_[i] - built_x_[i], width_m_);
     const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
-    max_move2_ = std::max(max_move2_, mx * mx + my * my + mz * mz);
+    const double move2 = mx * mx + my * my + mz * mz;
+    if (move2 > second_move2_) {
+      if (move2 > max_move2_) {
+        second_move2_ = max_move2_;
+        max_move2_ = move2;
+      } else {
+        second_move2_ = move2;
+      }
+    }
     if (!(std::isfinite(vx_[i]) && std::isfinite(vy_[i]) && std::isfinite(vz_[i]))) diverged_ = true;
   }
 }
@@ -560,7 +595,7 @@ void WindowDem::retire(bool measuring) noexcept {
     }
     if (state_[i] == kMobile && y_[i] < freeze_y) {
       state_[i] = kFrozen;
-      inv_mass_[i] = inv_inertia_[i] = 0;
+      mass_[i] = inv_mass_[i] = inv_inertia_[i] = 0;
       vx_[i] = vy_[i] = vz_[i] = wx_[i] = wy_[i] = wz_[i] = 0;
     }
     remap_[i] = kept++;
@@ -574,7 +609,7 @@ void WindowDem::retire(bool measuring) noexcept {
       x_[t] = x_[i]; y_[t] = y_[i]; z_[t] = z_[i];
       vx_[t] = vx_[i]; vy_[t] = vy_[i]; vz_[t] = vz_[i];
       wx_[t] = wx_[i]; wy_[t] = wy_[i]; wz_[t] = wz_[i];
-      radius_[t] = radius_[i]; inv_mass_[t] = inv_mass_[i]; inv_inertia_[t] = inv_inertia_[i];
+      radius_[t] = radius_[i]; mass_[t] = mass_[i]; inv_mass_[t] = inv_mass_[i]; inv_inertia_[t] = inv_inertia_[i];
       material_[t] = material_[i]; state_[t] = state_[i];
       std::memcpy(&wall_used_[std::size_t(t) * kWalls], &wall_used_[std::size_t(i) * kWalls], kWalls);
       std::memcpy(&wall_xi_[std::size_t(t) * kWalls * 3], &wall_xi_[std::size_t(i) * kWalls * 3],
@@ -668,6 +703,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   next_tile_y_ = grid_y0_ - tile_length_m_;  // start a tile behind the grid
   place_substrate(ahead_m_);
   time_s_ = 0;
+  feed_trials_owed_ = 0;
   list_valid_ = false;
   built_at_ = 0;
   std::uint64_t steps = 0;
@@ -684,7 +720,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // The list is rebuilt when a grain has moved half the skin, or every kRebuildSteps steps so
     // that the feed, the freezing and the measuring keep pace with the blade (it moves about
     // 0.4 um per step at 160 mm/s; 32 steps are 13 um, a tenth of a grain).
-    if (!list_valid_ || max_move2_ > 0.25 * skin_m_ * skin_m_ || steps - built_at_ >= kRebuildSteps) {
+    if (!list_valid_ || list_may_miss_contact() || steps - built_at_ >= kRebuildSteps) {
       retire(measuring);
       place_substrate(rc.y_front + ahead_m_);
       build_grid(rc.y_front);
@@ -695,6 +731,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     }
     compute_forces(rc, dt_);
     integrate(dt_);
+    feed_trials_owed_ += feed_trials_per_step_;
     time_s_ += dt_;
     cruise_y_ += speed * dt_;
     ++steps;

@@ -31,6 +31,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -69,6 +70,10 @@ struct SandAndMachine {
 struct WindowSettings {
   double width_mm = 0.6;          // periodic width across the bed (4 mean diameters)
   double feed_height_mm = 0.6;    // sand column kept in the slot above its exit
+  // Insertion trials per mm^2 of the feed's top band per microsecond: how fast the column is
+  // refilled (random sequential adsorption, so it never packs; docs/accuracy.md, "The feed").
+  // 0.35 is about the rate of the 8 trials per list rebuild of model versions 1 and 2.
+  double feed_trials_per_mm2_us = 0.35;
   // Behind the blade's back face grains still move for this long (the stretch is speed x this):
   // a grain lifted to the blade's edge takes about 4.5 ms to fall the 0.1 mm to the bed, and
   // 10 ms gives the window 85 % of the full engine's speed response where the 0.8 mm of model
@@ -86,7 +91,7 @@ struct WindowSettings {
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
-  std::uint64_t hash() const;     // of every field, to tie a calibration to these settings
+  std::uint64_t hash() const;     // of every field but the seed, to tie a calibration to these settings
 };
 
 // The real-valued settings by name, in one list: the hash, the calibration file and the command
@@ -96,9 +101,10 @@ struct WindowSettingField {
   const char* name;
   double WindowSettings::*member;
 };
-inline constexpr std::array<WindowSettingField, 11> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 12> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
+    {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
     {"active_behind_ms", &WindowSettings::active_behind_ms},
     {"frozen_behind_mm", &WindowSettings::frozen_behind_mm},
     {"warmup_mm", &WindowSettings::warmup_mm},
@@ -167,6 +173,12 @@ class WindowDem {
   bool overlaps_any(double x, double y, double z, double r) const noexcept;
   void feed(double y_front, double vy_recoater) noexcept;
   void find_pairs() noexcept;
+  // A pair closes by at most the sum of its two spheres' moves since the list was built, so the
+  // list holds every contact while the two largest moves add up to less than the skin (exact,
+  // and less often than the common "largest move > skin / 2" rule when one grain flies alone).
+  bool list_may_miss_contact() const noexcept {
+    return std::sqrt(max_move2_) + std::sqrt(second_move2_) >= skin_m_;
+  }
   double* pair_spring(int i, int j) noexcept;
   void compute_forces(const Recoater& recoater, double dt) noexcept;
   void integrate(double dt) noexcept;
@@ -184,7 +196,7 @@ class WindowDem {
   // Spheres, structure of arrays, `capacity` each; index order is insertion order.
   std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;
   std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
-  std::vector<double> radius_, inv_mass_, inv_inertia_;
+  std::vector<double> radius_, mass_, inv_mass_, inv_inertia_;  // mass and its inverses 0 when fixed
   std::vector<std::uint8_t> material_, state_;
   int count_ = 0;
   // Contact history: per sphere, kSlots springs of pairs with a partner of higher index.
@@ -205,7 +217,8 @@ class WindowDem {
   int pairs_ = 0;
   // Verlet list state.
   std::vector<double> built_x_, built_y_, built_z_;
-  double skin_m_ = 0, max_move2_ = 0;
+  double feed_trials_per_step_ = 0, feed_trials_owed_ = 0;
+  double skin_m_ = 0, max_move2_ = 0, second_move2_ = 0;  // the two largest moves since the build, squared
   std::uint64_t built_at_ = 0;
   bool list_valid_ = false;
   // The substrate tile, repeated along y: z relative to the plane z = -h of this layer.
