@@ -7,7 +7,8 @@
 //  - the machine as in the full engine's default scene (sim/scene/default_scene.toml): a blade
 //    of thickness t whose lower edge is at z = 0, the hopper's front wall a slot width ahead of
 //    the blade's front face from the slot height up, both oscillating along y at the commanded
-//    vibration; sand fed into the slot from above where it has room;
+//    vibration; sand fed into the slot from above where it has room, at a fixed rate of
+//    insertion trials in time (`feed_trials_per_mm2_us`);
 //  - what the layer is spread on: a monolayer of fixed grains whose tops are at z = -h, on the
 //    platform one grain diameter lower (the rough floor of sim/process/rough_floor.hpp, placed
 //    as the full engine places it), or the layer this core laid before, dropped by h;
@@ -15,9 +16,9 @@
 //  - Hertz-Mindlin contacts and the constant-directional-torque rolling friction on the same
 //    contact-law headers as the full engine (firmware_model/contact/), with the Young's modulus
 //    softened by `stiffness_factor` and the step at `step_fraction` of the Rayleigh time.
-// Grains that left the blade's back face more than `active_behind_ms` of travel ago are frozen (fixed, still touched
-// by the active grains), and further back they are measured and dropped: the window's cost does
-// not grow with the pass length. A segment of constant commands is simulated over
+// Grains that left the blade's back face more than `active_behind_ms` of travel ago are frozen
+// (fixed, still touched by the active grains), and `frozen_behind_mm` further back they are
+// measured and dropped: the window's cost does not grow with the pass length. A segment of constant commands is simulated over
 // warmup + measure millimetres of travel, its steady state; the layer's porosity is measured in
 // the slab -h < z < 0 as the full engine does (exact sphere-slab volumes).
 //

@@ -84,6 +84,27 @@ TEST_CASE("Window settings that cannot work are refused at construction", "[wind
   s = quick_settings();
   s.step_fraction = 0.8;
   REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("step_fraction"));
+  s = quick_settings();
+  s.feed_trials_per_mm2_us = 0;  // no feed: the slot would run dry
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("feed_trials_per_mm2_us"));
+  s.feed_trials_per_mm2_us = 1e4;  // thousands of trials a step: unbounded work per step
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("more than 64 feed trials a step"));
+  s = quick_settings();
+  s.active_behind_ms = -1;
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("active_behind_ms"));
+}
+
+TEST_CASE("The settings hash ties a calibration to the model, not to the sample", "[window_dem]") {
+  // Since model version 3 the seed is left out: a calibration fitted on seeds 1..N holds for any.
+  WindowSettings a, b;
+  b.seed = 7;
+  REQUIRE(a.hash() == b.hash());
+  b = a;
+  b.feed_trials_per_mm2_us = 0.5;
+  REQUIRE(a.hash() != b.hash());
+  b = a;
+  b.active_behind_ms = 5;
+  REQUIRE(a.hash() != b.hash());
 }
 
 TEST_CASE("The window measures the deposit its pass lays, however far back grains are dropped", "[window_dem]") {

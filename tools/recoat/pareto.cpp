@@ -70,7 +70,11 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window short (1 mm measured)", [](auto& s) { s.measure_mm = 1.0; });
   with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
-  with("window no shape stand-in (silica mu_r 0.05)", [](auto&) {}, 0.05);
+  with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
+  // The calibration's silica rolling friction is a fitted choice among candidates from 0.05, the
+  // engine's own (model version 3 fits 0.05: the shape stand-in adds nothing there); this point
+  // prices a strong stand-in instead.
+  with("window strong shape stand-in (silica mu_r 0.3)", [](auto&) {}, 0.3);
   return v;
 }
 

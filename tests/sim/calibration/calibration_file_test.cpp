@@ -209,6 +209,11 @@ TEST_CASE("A calibration fitted for other window settings is refused, naming bot
   std::snprintf(expected, sizeof expected, "%016llx", (unsigned long long)other.hash());
   CHECK_THAT(why, Catch::Contains(expected));
 
+  // Another seed is the same model (model version 3 on): the file loads.
+  firmware::WindowSettings reseeded = in.settings;
+  reseeded.seed = in.settings.seed + 8;
+  CHECK_NOTHROW(read_calibration_file(path, reseeded));
+
   // Settings edited by hand so that they no longer hash to the file's hash are refused too.
   edit_json(path, [](nlohmann::json& j) { j["window_settings"]["width_mm"] = 0.9; });
   CHECK_THAT(refusal(path, in.settings), Catch::Contains("do not hash"));
