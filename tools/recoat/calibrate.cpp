@@ -50,7 +50,7 @@ struct CalibrateOptions {
   std::string points_file;
   int jobs = 2;
   int seeds = 8;  // the shipped calibration's (its engine seed sd of 2-4 pp needs them)
-  int window_seeds = 6;
+  int window_seeds = 24;  // the shipped calibration's: 6 move the report by tenths of a point
   bool quick = false;
   bool json = false;
   // The stand-in for the clumps' shape is a rolling friction on the silica spheres: the engine's
@@ -495,7 +495,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--seeds", opt->seeds, "full-engine seeds per design point when running the design (default 8)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--window-seeds", opt->window_seeds,
-                  "window DEM seeds per point, for the fit and the error report (default 6; --quick: 1)")
+                  "window DEM seeds per point, for the fit and the error report (default 24, as the shipped calibration; --quick: 1)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--rolling", opt->rolling,
                   "candidate silica rolling frictions for the window (default 0.05,0.1,0.15,0.2,0.3,0.4,0.5)")
