@@ -28,6 +28,9 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     contact list (so a wider skin, a smaller step or a wider window fed less sand).
 inline constexpr int kRealtimeModelVersion = 3;
 
+// Most window runs a prediction may average (RealtimePredictor's window_runs).
+inline constexpr int kMaxWindowRuns = 8;
+
 // Basis of the fitted tier: porosity = sum_k c_k * phi_k(commands).
 inline constexpr int kFitTerms = 6;
 
@@ -53,6 +56,27 @@ struct Calibration {
   double window_scale = 1;
   double window_residual_sd = 0;  // of the mapped window porosity against the full engine
 
+  // Maps for the mean of K window runs (K = 2 .. kMaxWindowRuns; index K - 1; runs == 0: not
+  // fitted), each fitted on K-run means: one run's map is shrunk by its scatter (scale ~0.6),
+  // the mean's is not (~1), so a mean must not go through one run's map (docs/accuracy.md).
+  struct MeanMap {
+    int runs = 0;
+    double offset = 0, scale = 1, residual_sd = 0;
+  };
+  std::array<MeanMap, kMaxWindowRuns> mean_maps{};
+  // The largest K <= `runs` with a map (1: one run's map, always there when valid).
+  int usable_runs(int runs) const {
+    for (int k = std::min(runs, kMaxWindowRuns); k >= 2; --k)
+      if (mean_maps[std::size_t(k - 1)].runs == k) return k;
+    return 1;
+  }
+  // The mean of K runs, mapped by the map for K (one run's map for K = 1), within [0, 1].
+  double map_window_mean(double raw_mean, int runs) const {
+    if (!valid || runs <= 1 || mean_maps[std::size_t(runs - 1)].runs != runs) return map_window(raw_mean);
+    const MeanMap& m = mean_maps[std::size_t(runs - 1)];
+    return std::clamp(m.offset + m.scale * raw_mean, 0.0, 1.0);
+  }
+
   int points = 0;                 // full-engine points the fit used
   std::uint64_t settings_hash = 0;  // the WindowSettings the window map was fitted for
 
@@ -63,6 +87,16 @@ struct Calibration {
     return valid ? std::clamp(window_offset + window_scale * raw, 0.0, 1.0) : std::clamp(raw, 0.0, 1.0);
   }
   double window_scale_or_one() const { return valid ? window_scale : 1.0; }
+  // The scale and the residual sd of the map `map_window_mean` uses for K runs.
+  double mean_scale_or_one(int runs) const {
+    if (!valid) return 1.0;
+    return runs > 1 && mean_maps[std::size_t(runs - 1)].runs == runs ? mean_maps[std::size_t(runs - 1)].scale : window_scale;
+  }
+  double mean_residual_sd(int runs) const {
+    if (!valid) return 0.0;
+    return runs > 1 && mean_maps[std::size_t(runs - 1)].runs == runs ? mean_maps[std::size_t(runs - 1)].residual_sd
+                                                                      : window_residual_sd;
+  }
 };
 
 }  // namespace recoat::firmware

@@ -96,6 +96,27 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       cal.window_residual_sd = sd;
     }
   }
+  // Maps for K-run means (K = 2 .. kMaxWindowRuns, as far as the seeds allow): each point's
+  // seeds in disjoint groups of K consecutive ones, one mean per group, least squares over
+  // (point, group) against the engine. At least two groups per point, so that the map sees the
+  // means' scatter and not one draw of it.
+  for (int K = 2; K <= kMaxWindowRuns && 2 * K <= window_seeds; ++K) {
+    const int groups = window_seeds / K;
+    Eigen::MatrixXd B(n * groups, 2);
+    Eigen::VectorXd y_means(n * groups);
+    for (int i = 0; i < n; ++i)
+      for (int g = 0; g < groups; ++g) {
+        B(i * groups + g, 0) = 1;
+        B(i * groups + g, 1) = best_raw.segment(i * window_seeds + g * K, K).mean();
+        y_means(i * groups + g) = points[std::size_t(i)].porosity;
+      }
+    const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y_means);
+    Calibration::MeanMap& m = cal.mean_maps[std::size_t(K - 1)];
+    m.runs = K;
+    m.offset = ab(0);
+    m.scale = ab(1);
+    m.residual_sd = residual_sd(y_means - B * ab, 2);
+  }
   cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
   if (report) {
     report->window_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -38,7 +38,8 @@ WindowSettings window_seed_settings(const WindowSettings& settings, int k);
 // offset + scale by least squares over every (point, seed) run against the point's engine
 // porosity, and keeps the candidate with the smallest residual. A real-time answer is one run
 // of one seed, so this is the map that is best for one run, and its residual sd is one run's
-// error; more seeds only make the fit itself less noisy. Throws std::invalid_argument for fewer
+// error; more seeds only make the fit itself less noisy. With window_seeds >= 2K it also fits
+// the map for the mean of K runs (Calibration::mean_maps, K up to kMaxWindowRuns). Throws std::invalid_argument for fewer
 // points than fit terms or fewer than one seed, or a window error (the point is named).
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,
                             const SandAndMachine& sand, const std::vector<double>& rolling_candidates,

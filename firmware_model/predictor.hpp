@@ -101,6 +101,7 @@ struct Prediction {
   int profile_cells = 0;    // cells of `profile` used, evenly spaced along the pass
   std::array<double, kProfileCells> profile{};  // porosity per cell along the pass
   Fidelity fidelity = Fidelity::none;
+  int window_runs = 0;      // window DEM runs (seeds) averaged into the answer; 0 if not the window
   double compute_s = 0;     // wall time the prediction took
   bool deadline_met = false;
   PredictError error = PredictError::none;

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace recoat::firmware {
 namespace {
@@ -35,8 +37,17 @@ void fill_profile(const LayerCommands& c, const std::array<double, kMaxSegments>
 }  // namespace
 
 RealtimePredictor::RealtimePredictor(const WindowSettings& settings, const Calibration& calibration,
-                                     const SandAndMachine& sand)
+                                     const SandAndMachine& sand, int window_runs)
     : calibration_(calibration), window_(sand, settings) {
+  if (window_runs < 1 || window_runs > kMaxWindowRuns)
+    throw std::invalid_argument("window_runs = " + std::to_string(window_runs) + " is outside 1 .. " +
+                                std::to_string(kMaxWindowRuns));
+  extra_windows_.reserve(std::size_t(window_runs - 1));
+  for (int k = 1; k < window_runs; ++k) {
+    WindowSettings s = settings;
+    s.seed = settings.seed + std::uint64_t(k);  // as calibration_fit's window_seed_settings
+    extra_windows_.emplace_back(sand, s);
+  }
   // Measure the rate once at construction (a short run, not within any deadline), so the
   // first prediction's cost estimate is from this machine.
   LayerCommands probe;
@@ -126,18 +137,57 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   if (r.error != PredictError::none) return fall_back("window DEM failed (diverged)");
   if (r.bins == 0) return fall_back("deadline reached before the window measured a bin");
 
-  p.porosity = calibration_.map_window(r.porosity);
-  const double se = std::abs(calibration_.window_scale_or_one()) * r.porosity_se;
-  p.porosity_sd = std::sqrt(se * se + (calibration_.valid ? calibration_.window_residual_sd * calibration_.window_residual_sd : 0.0));
+  // More seeds, while the plan fits the deadline and the calibration has a map for their mean.
+  // Only whole runs count (a run stopped at the deadline is dropped).
+  const int wanted = r.stopped_at_deadline ? 1 : calibration_.usable_runs(window_runs());
+  std::array<WindowResult, kMaxWindowRuns> done;
+  done[0] = r;
+  int runs = 1;
+  for (int k = 1; k < wanted; ++k) {
+    if (seconds_since(t0) + planned_s > kPlanFraction * deadline_s) break;
+    WindowDem& w = extra_windows_[std::size_t(k - 1)];
+    const WindowResult rk = w.run(c, calibration_.silica_rolling_friction, deadline);
+    if (rk.error != PredictError::none || rk.stopped_at_deadline || rk.bins == 0) {
+      w.adopt_deposit(window_);
+      break;
+    }
+    done[std::size_t(runs++)] = rk;
+  }
+  // A window that sat this layer out goes on from the first one's layer.
+  for (int k = runs; k < window_runs(); ++k) extra_windows_[std::size_t(k - 1)].adopt_deposit(window_);
+  // The map is for exactly this many runs; with none for them, the most runs that have one.
+  runs = calibration_.usable_runs(runs);
+  double raw_sum = 0, se2_sum = 0;
+  std::array<double, kMaxSegments> seg_sum{};
+  std::array<int, kMaxSegments> seg_runs{};
+  for (int k = 0; k < runs; ++k) {
+    const WindowResult& w = done[std::size_t(k)];
+    raw_sum += w.porosity;
+    se2_sum += w.porosity_se * w.porosity_se;
+    for (int s = 0; s < c.segment_count; ++s)
+      if (w.segment_bins[s] > 0) {
+        seg_sum[s] += w.segment_porosity[s];
+        ++seg_runs[s];
+      }
+  }
+
+  p.porosity = calibration_.map_window_mean(raw_sum / runs, runs);
+  const double se = std::abs(calibration_.mean_scale_or_one(runs)) * std::sqrt(se2_sum) / runs;
+  const double resid = calibration_.mean_residual_sd(runs);
+  p.porosity_sd = std::sqrt(se * se + resid * resid);
   std::array<double, kMaxSegments> seg{};
   for (int s = 0; s < c.segment_count; ++s)
-    seg[s] = r.segment_bins[s] > 0 ? calibration_.map_window(r.segment_porosity[s]) : p.porosity;
+    seg[s] = seg_runs[s] > 0 ? calibration_.map_window_mean(seg_sum[s] / seg_runs[s], runs) : p.porosity;
   fill_profile(c, seg, p);
   p.fidelity = Fidelity::window_dem;
+  p.window_runs = runs;
   if (r.stopped_at_deadline)
     std::snprintf(p.message.data(), p.message.size(), "stopped at the deadline: %d bins measured", r.bins);
   else if (!calibration_.valid)
     set_message(p, "uncalibrated: raw window porosity");
+  else if (runs < window_runs())
+    std::snprintf(p.message.data(), p.message.size(), "%d of %d window runs averaged (deadline or calibration)",
+                  runs, window_runs());
   return finish(p);
 }
 

@@ -3,7 +3,11 @@
 // Rungs, cheapest first (predictor.hpp, Fidelity):
 //  - fitted: the calibration's fast tier, microseconds, no particles;
 //  - window_dem: the reduced-order DEM at this predictor's WindowSettings, its raw porosity
-//    mapped through the calibration (offset + scale) when one is loaded.
+//    mapped through the calibration (offset + scale) when one is loaded; with window_runs K > 1
+//    the mean of up to K runs of seeds seed .. seed + K - 1 (as many as the deadline allows and
+//    the calibration has a map for), mapped by the calibration's map for K-run means. Each seed
+//    is its own window with its own previous layer; one that sits a layer out takes the first
+//    one's deposit.
 // Before it starts, the ladder estimates the window's cost from the particle-steps it needs and
 // the rate measured on earlier calls (and at construction); if that does not fit in the
 // deadline it answers from the fitted tier and says why. The window itself stops at the
@@ -17,6 +21,8 @@
 #include "firmware_model/calibration.hpp"
 #include "firmware_model/window_dem.hpp"
 
+#include <vector>
+
 namespace recoat::firmware {
 
 class RealtimePredictor final : public Predictor {
@@ -24,11 +30,16 @@ class RealtimePredictor final : public Predictor {
   // `calibration.valid == false` is allowed: the window then reports its raw porosity and
   // there is no fitted tier. A calibration for other settings or another model version is the
   // caller's to refuse (sim/calibration/calibration_file.hpp does, at load).
+  // `window_runs` (1 .. kMaxWindowRuns) windows are reserved here, one per seed.
   RealtimePredictor(const WindowSettings& settings, const Calibration& calibration,
-                    const SandAndMachine& sand = {});
+                    const SandAndMachine& sand = {}, int window_runs = 1);
 
   Prediction predict(const LayerCommands& commands, double deadline_s) override;
-  void reset_job() override { window_.reset_job(); }
+  void reset_job() override {
+    window_.reset_job();
+    for (WindowDem& w : extra_windows_) w.reset_job();
+  }
+  int window_runs() const { return 1 + int(extra_windows_.size()); }
   const char* name() const override { return "realtime"; }
 
   // The raw window run (no calibration map, no ladder), for calibration and `recoat pareto`.
@@ -44,7 +55,8 @@ class RealtimePredictor final : public Predictor {
 
  private:
   Calibration calibration_;
-  WindowDem window_;
+  WindowDem window_;                     // seed: the one-run answer
+  std::vector<WindowDem> extra_windows_;  // seeds + 1 .. + window_runs - 1
   double seconds_per_particle_step_ = 2e-7;
 };
 

@@ -629,6 +629,19 @@ void WindowDem::retire(bool measuring) noexcept {
   count_ = kept;
 }
 
+void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
+  const int n = std::min(other.deposit_count_, settings_.capacity / 4);
+  std::copy_n(other.deposit_x_.begin(), n, deposit_x_.begin());
+  std::copy_n(other.deposit_y_.begin(), n, deposit_y_.begin());
+  std::copy_n(other.deposit_z_.begin(), n, deposit_z_.begin());
+  std::copy_n(other.deposit_r_.begin(), n, deposit_r_.begin());
+  std::copy_n(other.deposit_material_.begin(), n, deposit_material_.begin());
+  deposit_count_ = n;
+  deposit_length_m_ = other.deposit_length_m_;
+  previous_thickness_m_ = other.previous_thickness_m_;
+  have_previous_deposit_ = other.have_previous_deposit_;
+}
+
 double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcept {
   // Mobile grains: the feed column, the pile and the active stretch behind the blade, at a
   // loose solid fraction of 0.5; steps: the prefeed and each segment's travel (warm-up, the

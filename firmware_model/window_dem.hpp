@@ -147,6 +147,9 @@ class WindowDem {
 
   // Forgets the previous layer's deposit.
   void reset_job() noexcept { have_previous_deposit_ = false; }
+  // Takes another core's last deposit as its own (same capacity; no allocation): a window that
+  // sat out a layer goes on from the layer another one laid.
+  void adopt_deposit(const WindowDem& other) noexcept;
 
   // Estimated mobile-sphere steps the commands need (for the fidelity ladder's cost model).
   double estimated_particle_steps(const LayerCommands& commands) const noexcept;

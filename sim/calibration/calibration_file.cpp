@@ -178,6 +178,13 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
                       {"seeds", fp.point.seeds}});
   json coefficients = json::array();
   for (double v : c.fitted_coefficients) coefficients.push_back(number(v));
+  json mean_maps = json::array();
+  for (const auto& m : c.mean_maps)
+    if (m.runs > 0)
+      mean_maps.push_back({{"runs", m.runs},
+                           {"offset", number(m.offset)},
+                           {"scale", number(m.scale)},
+                           {"residual_sd", number(m.residual_sd)}});
   const json j = {
       {"format_version", c.format_version},
       {"model_version", c.model_version},
@@ -193,6 +200,7 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
         {"window_offset", number(c.window_offset)},
         {"window_scale", number(c.window_scale)},
         {"window_residual_sd", number(c.window_residual_sd)},
+        {"window_mean_maps", mean_maps},
         {"points", c.points}}},
       {"points", points}};
 
@@ -307,6 +315,23 @@ CalibrationRecord read_calibration_file(const std::string& path, const firmware:
   c.window_offset = r.real(cj, "window_offset", cp);
   c.window_scale = r.real(cj, "window_scale", cp);
   c.window_residual_sd = r.real(cj, "window_residual_sd", cp);
+  // Optional: files written before the maps for K-run means have none (the predictor then
+  // answers with one run).
+  if (cj.contains("window_mean_maps")) {
+    const json& maps = r.array(cj, "window_mean_maps", cp);
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+      const std::string mp = cp + ".window_mean_maps[" + std::to_string(i) + "]";
+      const std::int64_t runs = r.integer(maps[i], "runs", mp);
+      if (runs < 2 || runs > firmware::kMaxWindowRuns)
+        r.fail("'" + mp + ".runs' = " + std::to_string(runs) + " is outside 2 .. " +
+               std::to_string(firmware::kMaxWindowRuns));
+      firmware::Calibration::MeanMap& m = c.mean_maps[std::size_t(runs - 1)];
+      m.runs = int(runs);
+      m.offset = r.real(maps[i], "offset", mp);
+      m.scale = r.real(maps[i], "scale", mp);
+      m.residual_sd = r.real(maps[i], "residual_sd", mp);
+    }
+  }
   c.points = int(r.integer(cj, "points", cp));
 
   rec.points = read_points(r, j);

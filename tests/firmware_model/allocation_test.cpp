@@ -45,3 +45,23 @@ TEST_CASE("Predictions allocate nothing on the heap", "[firmware][allocation]") 
   REQUIRE(p[2].fidelity == Fidelity::fitted);
   REQUIRE(p[3].error == PredictError::invalid_commands);
 }
+
+TEST_CASE("Averaging window runs allocates nothing on the heap either", "[firmware][allocation]") {
+  WindowSettings s;
+  s.measure_mm = 1.0;
+  Calibration cal;
+  cal.valid = true;
+  cal.mean_maps[1] = {2, 0.0, 1.0, 0.0};
+  RealtimePredictor predictor(s, cal, {}, 2);  // two windows reserved here
+  LayerCommands c;
+  Prediction p[2];
+  recoat::tools::start_counting_allocations();
+  p[0] = predictor.predict(c, 60.0);  // two runs on the rough floor
+  c.layer = 1;
+  c.substrate = Substrate::previous_layer;
+  p[1] = predictor.predict(c, 60.0);  // two runs, each on its own previous deposit
+  const long allocations = recoat::tools::stop_counting_allocations();
+  REQUIRE(allocations == 0);
+  REQUIRE(p[0].window_runs == 2);
+  REQUIRE(p[1].window_runs == 2);
+}

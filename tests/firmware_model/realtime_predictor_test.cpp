@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <cstdint>
 #include <string>
 
 using namespace recoat::firmware;
@@ -71,4 +73,53 @@ TEST_CASE("Segments of different commands give a profile along the pass", "[real
   REQUIRE(r.fidelity == Fidelity::fitted);
   REQUIRE(r.profile[0] != r.profile[kProfileCells - 1]);
   REQUIRE(r.profile[0] == r.profile[kProfileCells / 2 - 1]);
+}
+
+// The K-run rung: the mean of K windows of seeds seed .. seed + K - 1, mapped by the map fitted
+// for K-run means (calibration.hpp, Calibration::mean_maps).
+namespace {
+Calibration calibration_with_mean_maps() {
+  Calibration cal = simple_calibration();
+  cal.mean_maps[1] = {2, 0.01, 1.02, 0.004};
+  cal.mean_maps[2] = {3, 0.02, 1.01, 0.003};
+  return cal;
+}
+}  // namespace
+
+TEST_CASE("With window_runs 3 and time enough the answer is the mapped mean of three seeds", "[realtime]") {
+  const Calibration cal = calibration_with_mean_maps();
+  RealtimePredictor p(quick_settings(), cal, {}, 3);
+  REQUIRE(p.window_runs() == 3);
+  LayerCommands c;
+  const Prediction r = p.predict(c, 60.0);
+  REQUIRE(r.error == PredictError::none);
+  REQUIRE(r.fidelity == Fidelity::window_dem);
+  REQUIRE(r.window_runs == 3);
+  // The same three runs, one window per seed, averaged in the same order: the same bits.
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    WindowSettings s = quick_settings();
+    s.seed += std::uint64_t(k);
+    WindowDem w(SandAndMachine{}, s);
+    sum += w.run(c, cal.silica_rolling_friction, std::chrono::steady_clock::time_point::max()).porosity;
+  }
+  REQUIRE(r.porosity == cal.map_window_mean(sum / 3, 3));
+  REQUIRE(r.porosity != cal.map_window(sum / 3));  // the mean's own map, not one run's
+  REQUIRE(r.porosity_sd >= 0.003);                 // at least the 3-run map's residual
+}
+
+TEST_CASE("Without a map for their mean, extra window runs are not used, and the answer says so", "[realtime]") {
+  RealtimePredictor p(quick_settings(), simple_calibration(), {}, 3);  // no mean maps
+  const Prediction r = p.predict(LayerCommands{}, 60.0);
+  REQUIRE(r.fidelity == Fidelity::window_dem);
+  REQUIRE(r.window_runs == 1);
+  REQUIRE_THAT(std::string(r.message.data()), Catch::Contains("1 of 3 window runs"));
+  RealtimePredictor one(quick_settings(), simple_calibration());
+  REQUIRE(one.predict(LayerCommands{}, 60.0).porosity == r.porosity);
+}
+
+TEST_CASE("window_runs outside 1 .. kMaxWindowRuns is refused at construction", "[realtime]") {
+  REQUIRE_THROWS_WITH(RealtimePredictor(quick_settings(), simple_calibration(), {}, 0), Catch::Contains("window_runs"));
+  REQUIRE_THROWS_WITH(RealtimePredictor(quick_settings(), simple_calibration(), {}, kMaxWindowRuns + 1),
+                      Catch::Contains("window_runs"));
 }

@@ -181,3 +181,25 @@ TEST_CASE("A layer on the previous layer uses that layer as its substrate", "[wi
   // A different substrate gives a different layer (the same commands otherwise).
   REQUIRE(second.porosity != again.porosity);
 }
+
+TEST_CASE("A window that adopts another's deposit lays the next layer as that one would", "[window_dem]") {
+  // The K-run rung's windows that sit a layer out take the first window's deposit
+  // (RealtimePredictor): their next layer must then lie on exactly that layer.
+  WindowSettings other_seed = quick_settings();
+  other_seed.seed += 5;
+  WindowDem first(SandAndMachine{}, quick_settings()), same(SandAndMachine{}, quick_settings()),
+      adopter(SandAndMachine{}, quick_settings()), other(SandAndMachine{}, other_seed);
+  LayerCommands c = commands(160);
+  run(first, c);
+  run(same, c);
+  run(other, c);  // a different layer 0 ...
+  adopter.adopt_deposit(first);  // ... and one that laid none; both take first's
+  other.adopt_deposit(first);
+  c.layer = 1;
+  c.substrate = Substrate::previous_layer;
+  const double expected = run(same, c).porosity;  // same seed, its own layer 0 = first's
+  REQUIRE(run(adopter, c).porosity == expected);
+  REQUIRE(run(first, c).porosity == expected);
+  // With its own seed the window draws its own layer 1, on first's layer 0.
+  REQUIRE(run(other, c).porosity != expected);
+}

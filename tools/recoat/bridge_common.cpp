@@ -21,12 +21,16 @@ void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& defa
   cmd->add_option("--stale-after", o.stale_after_s,
                   "seconds a message's utime may differ from its receive time (default 5)");
   cmd->add_option("--prediction-queue", o.prediction_queue, "layers that may wait for the model (default 32)");
+  cmd->add_option("--window-runs", o.window_runs,
+                  "window DEM runs (seeds) averaged per layer, as the deadline allows (default 1; up to 8)");
 }
 
 bridge::BridgeSettings bridge_settings(const BridgeOptions& o) {
   if (!(o.deadline_s > 0)) throw std::invalid_argument("--deadline must be > 0 s");
   if (!(o.stale_after_s > 0)) throw std::invalid_argument("--stale-after must be > 0 s");
   if (o.prediction_queue < 1) throw std::invalid_argument("--prediction-queue must be at least 1");
+  if (o.window_runs < 1 || o.window_runs > firmware::kMaxWindowRuns)
+    throw std::invalid_argument("--window-runs must be 1 .. " + std::to_string(firmware::kMaxWindowRuns));
   bridge::BridgeSettings s;
   s.deadline_s = o.deadline_s;
   s.limits.stale_after_s = o.stale_after_s;
@@ -39,7 +43,7 @@ std::unique_ptr<firmware::RealtimePredictor> bridge_predictor(const BridgeOption
   const firmware::WindowSettings settings;
   firmware::Calibration cal;
   if (!o.no_calibration) cal = load_calibration(o.calibration, settings);
-  return std::make_unique<firmware::RealtimePredictor>(settings, cal);
+  return std::make_unique<firmware::RealtimePredictor>(settings, cal, firmware::SandAndMachine{}, o.window_runs);
 }
 
 std::function<void(const bridge::LayerRecord&)> committed_layer_printer(bool enabled, std::string prefix) {

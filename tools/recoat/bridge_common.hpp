@@ -21,6 +21,7 @@ struct BridgeOptions {
   double deadline_s = 2.0;
   double stale_after_s = 5.0;
   std::size_t prediction_queue = 32;
+  int window_runs = 1;            // window DEM seeds averaged per layer (RealtimePredictor)
 };
 void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& default_db);
 

@@ -258,7 +258,24 @@ struct Row {
   const DoePoint* doe;
   double window_raw, window_mapped, fitted;
   std::vector<double> window_mapped_runs;
+  std::vector<double> window_raw_runs;  // the same runs, raw
 };
+
+// The rms error, pp, of the mean of K runs mapped by the calibration's map for K: over every
+// row and every disjoint group of K consecutive seeds (as the map was fitted). NaN without rows.
+double mean_of_runs_rms_pp(const std::vector<Row>& rows, const firmware::Calibration& cal, int K) {
+  double s = 0;
+  int n = 0;
+  for (const Row& r : rows)
+    for (std::size_t g = 0; (g + 1) * std::size_t(K) <= r.window_raw_runs.size(); ++g) {
+      double mean = 0;
+      for (int k = 0; k < K; ++k) mean += r.window_raw_runs[g * std::size_t(K) + std::size_t(k)] / K;
+      const double e = cal.map_window_mean(mean, K) - r.doe->point.porosity;
+      s += e * e;
+      ++n;
+    }
+  return n > 0 ? 100 * std::sqrt(s / n) : std::nan("");
+}
 
 // The rms over the runs of one answer's error against the engine, pp: what one real-time answer
 // at this point is off by, window noise included.
@@ -394,7 +411,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   std::size_t k = 0;
   for (const auto& d : doe)
     if (!d.validation) {
-      Row r{&d, report.window_raw.at(k), report.window_mapped.at(k), report.fitted.at(k), {}};
+      Row r{&d, report.window_raw.at(k), report.window_mapped.at(k), report.fitted.at(k), {}, report.window_raw_runs.at(k)};
       for (double raw : report.window_raw_runs.at(k)) r.window_mapped_runs.push_back(cal.map_window(raw));
       fit_rows.push_back(r);
       ++k;
@@ -406,7 +423,7 @@ int run_calibrate(const CalibrateOptions& opt) {
     predictors.push_back(std::make_unique<firmware::RealtimePredictor>(firmware::window_seed_settings(settings, s), cal, sand));
   for (const auto& d : doe)
     if (d.validation) {
-      Row r{&d, 0, 0, predictors[0]->predict_fitted(d.point.commands).porosity, {}};
+      Row r{&d, 0, 0, predictors[0]->predict_fitted(d.point.commands).porosity, {}, {}};
       for (auto& predictor : predictors) {
         predictor->reset_job();
         const firmware::WindowResult w = predictor->run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
@@ -415,6 +432,7 @@ int run_calibrate(const CalibrateOptions& opt) {
                                    "' failed: " + firmware::predict_error_name(w.error));
         r.window_raw += w.porosity / window_seeds;
         r.window_mapped_runs.push_back(cal.map_window(w.porosity));
+        r.window_raw_runs.push_back(w.porosity);
       }
       r.window_mapped = cal.map_window(r.window_raw);
       validation_rows.push_back(r);
@@ -448,6 +466,16 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["grid_rms_error_pp"] = rms_json(fit_rows);
   j["validation_rms_error_pp"] = rms_json(validation_rows);
   j["window_seconds"] = report.window_seconds;
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  j["window_mean_maps"] = json::array();
+  for (const auto& m : cal.mean_maps)
+    if (m.runs > 0)
+      j["window_mean_maps"].push_back({{"runs", m.runs},
+                                       {"offset", finite(m.offset)},
+                                       {"scale", finite(m.scale)},
+                                       {"residual_sd", finite(m.residual_sd)},
+                                       {"grid_rms_error_pp", finite(mean_of_runs_rms_pp(fit_rows, cal, m.runs))},
+                                       {"validation_rms_error_pp", finite(mean_of_runs_rms_pp(validation_rows, cal, m.runs))}});
   for (auto* key : {"window_residual_sd", "fitted_residual_sd"})
     if (!std::isfinite(j[key].get<double>())) j[key] = nullptr;
   if (opt.json) {
@@ -472,6 +500,11 @@ int run_calibrate(const CalibrateOptions& opt) {
               grid_noise.engine_pp, grid_noise.window_pp, held_noise.engine_pp, held_noise.window_pp,
               grid_noise.window_corrected_pp, held_noise.window_corrected_pp);
   std::printf("fitted tier residual sd %.4f\n", cal.fitted_residual_sd);
+  for (const auto& m : cal.mean_maps)
+    if (m.runs > 0)
+      std::printf("mean of %d window runs: full = %.4f + %.4f x mean, residual sd %.4f; rms error grid %.2f, held out %.2f pp\n",
+                  m.runs, m.offset, m.scale, m.residual_sd, mean_of_runs_rms_pp(fit_rows, cal, m.runs),
+                  mean_of_runs_rms_pp(validation_rows, cal, m.runs));
   std::printf("wrote %s (window runs %.1f s)\n", file.c_str(), report.window_seconds);
   return 0;
 }

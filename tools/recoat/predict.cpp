@@ -23,6 +23,7 @@ void add_predict_command(CLI::App& app) {
     bool no_calibration = false;
     double deadline_s = 1.0;
     int seeds = 1;
+    int window_runs = 1;
     std::vector<std::string> window;
     bool json = false;
   };
@@ -34,6 +35,9 @@ void add_predict_command(CLI::App& app) {
   cmd->add_flag("--no-calibration", opt->no_calibration, "the window DEM's raw porosity, no fitted tier");
   cmd->add_option("--deadline", opt->deadline_s, "seconds the prediction may take (default 1)");
   cmd->add_option("--seeds", opt->seeds, "--model full: runs averaged (default 1)");
+  cmd->add_option("--window-runs", opt->window_runs,
+                  "--model realtime: window DEM runs (seeds) averaged, as the deadline allows (default 1; up to 8)")
+      ->check(CLI::Range(1, firmware::kMaxWindowRuns));
   cmd->add_option("--window", opt->window,
                   "a window DEM setting, KEY=VALUE (repeatable; e.g. width_mm=1.2, seed=2); the shipped "
                   "calibration is for the defaults, so use --no-calibration or a calibration made for these")
@@ -67,7 +71,7 @@ void add_predict_command(CLI::App& app) {
       } else {
         firmware::Calibration cal;
         if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
-        firmware::RealtimePredictor rt(settings, cal);
+        firmware::RealtimePredictor rt(settings, cal, {}, opt->window_runs);
         if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
           // The layer below is this predictor's own: lay it first with the same commands (the
           // fitted tier has no substrate, so it needs none).

@@ -104,6 +104,7 @@ nlohmann::json prediction_json(const firmware::Prediction& p) {
           {"porosity_sd", answer ? number(p.porosity_sd) : nlohmann::json(nullptr)},
           {"porosity_profile", profile},
           {"fidelity", firmware::fidelity_name(p.fidelity)},
+          {"window_runs", p.window_runs},
           {"compute_s", p.compute_s},
           {"deadline_met", p.deadline_met},
           {"error", firmware::predict_error_name(p.error)},

@@ -46,6 +46,8 @@ CalibrationRecord sample_record() {
   c.window_offset = -0.123456789012345678;
   c.window_scale = 1.0 + 1e-15;
   c.window_residual_sd = 0.0123;
+  c.mean_maps[1] = {2, 0.2061, 0.7977, 0.0187};
+  c.mean_maps[7] = {8, 0.0389, 1.0 / 3.0, 0.0141};
   c.points = 13;
   c.settings_hash = r.settings.hash();
   CalibrationFilePoint a;
@@ -116,6 +118,14 @@ TEST_CASE("A calibration file reads back every number to the bit", "[calibration
   CHECK(same_bits(b.window_offset, a.window_offset));
   CHECK(same_bits(b.window_scale, a.window_scale));
   CHECK(same_bits(b.window_residual_sd, a.window_residual_sd));
+  for (std::size_t k = 0; k < a.mean_maps.size(); ++k) {
+    CHECK(b.mean_maps[k].runs == a.mean_maps[k].runs);
+    CHECK(same_bits(b.mean_maps[k].offset, a.mean_maps[k].offset));
+    CHECK(same_bits(b.mean_maps[k].scale, a.mean_maps[k].scale));
+    CHECK(same_bits(b.mean_maps[k].residual_sd, a.mean_maps[k].residual_sd));
+  }
+  CHECK(b.usable_runs(5) == 2);  // maps for 2 and 8 only
+  CHECK(b.usable_runs(8) == 8);
   CHECK(b.points == a.points);
   CHECK(b.settings_hash == a.settings_hash);
   CHECK(out.settings.hash() == in.settings.hash());
@@ -213,6 +223,20 @@ TEST_CASE("A calibration fitted for other window settings is refused, naming bot
   firmware::WindowSettings reseeded = in.settings;
   reseeded.seed = in.settings.seed + 8;
   CHECK_NOTHROW(read_calibration_file(path, reseeded));
+
+  // A file without maps for K-run means (written before them) loads with none; a map for a K
+  // outside 2 .. kMaxWindowRuns is refused, naming it.
+  {
+    const std::string old_path = dir.file("before_mean_maps.json");
+    write_calibration_file(old_path, in);
+    edit_json(old_path, [](nlohmann::json& j) { j["calibration"].erase("window_mean_maps"); });
+    const CalibrationRecord old_file = read_calibration_file(old_path, in.settings);
+    CHECK(old_file.calibration.usable_runs(8) == 1);
+    edit_json(old_path, [](nlohmann::json& j) {
+      j["calibration"]["window_mean_maps"] = {{{"runs", 9}, {"offset", 0.0}, {"scale", 1.0}, {"residual_sd", 0.0}}};
+    });
+    CHECK_THAT(refusal(old_path, in.settings), Catch::Contains("window_mean_maps[0].runs' = 9"));
+  }
 
   // Settings edited by hand so that they no longer hash to the file's hash are refused too.
   edit_json(path, [](nlohmann::json& j) { j["window_settings"]["width_mm"] = 0.9; });
