@@ -4,7 +4,7 @@
 # unparsable --mix exit with status 2 and say which option was wrong; a deadline too short for
 # the window DEM gives the fitted tier with deadline_met true; the window DEM answers the same
 # commands with the same porosity twice (determinism through the whole command); bad --window
-# settings exit 2 naming the key.
+# settings exit 2 naming the key; --window-runs averages that many runs.
 # Usage: predict_cli_test.sh RECOAT
 set -euo pipefail
 recoat=$1
@@ -17,6 +17,16 @@ grep -q '"fidelity": "window_dem"' <<<"$out" || { echo "expected the window DEM:
 p1=$(grep '"porosity":' <<<"$out")
 p2=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --json | grep '"porosity":')
 [ "$p1" = "$p2" ] || { echo "not deterministic: $p1 vs $p2"; exit 1; }
+
+# --window-runs: the shipped calibration has maps for K-run means, so with time enough K runs
+# are averaged and the answer says so; K outside 1 .. 8 exits 2.
+two=$("$recoat" predict --speed 160 --window-runs 2 --deadline 30 --json)
+grep -q '"window_runs": 2' <<<"$two" || { echo "expected 2 window runs: $two"; exit 1; }
+grep -q '"window_runs": 1' <<<"$out" || { echo "expected 1 window run by default: $out"; exit 1; }
+set +e
+"$recoat" predict --window-runs 9 >/dev/null 2>&1; rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "--window-runs 9: exit $rc, expected 2"; exit 1; }
 
 short=$("$recoat" predict --speed 160 --deadline 0.0001 --json)
 grep -q '"fidelity": "fitted"' <<<"$short" || { echo "expected the fitted tier: $short"; exit 1; }
