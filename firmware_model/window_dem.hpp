@@ -76,10 +76,10 @@ struct WindowSettings {
   // 0.35 is about the rate of the 8 trials per list rebuild of model versions 1 and 2.
   double feed_trials_per_mm2_us = 0.35;
   // Behind the blade's back face grains still move for this long (the stretch is speed x this):
-  // a grain lifted to the blade's edge takes about 4.5 ms to fall the 0.1 mm to the bed, and
-  // 10 ms gives the window 85 % of the full engine's speed response where the 0.8 mm of model
-  // version 2 (4 ms at 200 mm/s) gave 55 % (docs/accuracy.md). The cost per segment is the
-  // same at every speed.
+  // a grain lifted to the blade's edge takes about 4.5 ms to fall the 0.1 mm to the bed. With
+  // 10 ms the window's speed response (120 -> 200 mm/s) is 6.4 +- 0.4 pp against the full
+  // engine's 6.7 +- 0.8, where the 0.8 mm of model version 2 (4 ms at 200 mm/s) gave 3.7 +- 0.4
+  // (docs/accuracy.md, "Model version 3"). The cost per segment is the same at every speed.
   double active_behind_ms = 10.0;
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
   double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
