@@ -64,16 +64,23 @@ struct Calibration {
     double offset = 0, scale = 1, residual_sd = 0;
   };
   std::array<MeanMap, kMaxWindowRuns> mean_maps{};
-  // The largest K <= `runs` with a map (1: one run's map, always there when valid).
+  // The map for the mean of `runs` runs: the fitted one for K-run means, one run's map for
+  // K = 1 or a K without one, and no change (offset 0, scale 1, no residual) when not valid.
+  MeanMap map_for(int runs) const {
+    if (!valid) return {1, 0.0, 1.0, 0.0};
+    if (runs > 1 && runs <= kMaxWindowRuns && mean_maps[std::size_t(runs - 1)].runs == runs)
+      return mean_maps[std::size_t(runs - 1)];
+    return {1, window_offset, window_scale, window_residual_sd};
+  }
+  // The largest K <= `runs` with a map of its own (1 when none).
   int usable_runs(int runs) const {
     for (int k = std::min(runs, kMaxWindowRuns); k >= 2; --k)
-      if (mean_maps[std::size_t(k - 1)].runs == k) return k;
+      if (map_for(k).runs == k) return k;
     return 1;
   }
-  // The mean of K runs, mapped by the map for K (one run's map for K = 1), within [0, 1].
+  // The mean of K runs, mapped by map_for(K), within [0, 1].
   double map_window_mean(double raw_mean, int runs) const {
-    if (!valid || runs <= 1 || mean_maps[std::size_t(runs - 1)].runs != runs) return map_window(raw_mean);
-    const MeanMap& m = mean_maps[std::size_t(runs - 1)];
+    const MeanMap m = map_for(runs);
     return std::clamp(m.offset + m.scale * raw_mean, 0.0, 1.0);
   }
 
@@ -83,20 +90,7 @@ struct Calibration {
   // The window's raw porosity as the predictor answers it: mapped when calibrated, kept within
   // [0, 1]. The one place the map is applied (predictor, calibrate's held-out check, the fit's
   // report), so what is validated is what is answered.
-  double map_window(double raw) const {
-    return valid ? std::clamp(window_offset + window_scale * raw, 0.0, 1.0) : std::clamp(raw, 0.0, 1.0);
-  }
-  double window_scale_or_one() const { return valid ? window_scale : 1.0; }
-  // The scale and the residual sd of the map `map_window_mean` uses for K runs.
-  double mean_scale_or_one(int runs) const {
-    if (!valid) return 1.0;
-    return runs > 1 && mean_maps[std::size_t(runs - 1)].runs == runs ? mean_maps[std::size_t(runs - 1)].scale : window_scale;
-  }
-  double mean_residual_sd(int runs) const {
-    if (!valid) return 0.0;
-    return runs > 1 && mean_maps[std::size_t(runs - 1)].runs == runs ? mean_maps[std::size_t(runs - 1)].residual_sd
-                                                                      : window_residual_sd;
-  }
+  double map_window(double raw) const { return map_window_mean(raw, 1); }
 };
 
 }  // namespace recoat::firmware

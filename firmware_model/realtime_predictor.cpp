@@ -1,6 +1,8 @@
 // The fidelity ladder over the window DEM (realtime_predictor.hpp).
 #include "firmware_model/realtime_predictor.hpp"
 
+#include "firmware_model/calibration_fit.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,11 +45,8 @@ RealtimePredictor::RealtimePredictor(const WindowSettings& settings, const Calib
     throw std::invalid_argument("window_runs = " + std::to_string(window_runs) + " is outside 1 .. " +
                                 std::to_string(kMaxWindowRuns));
   extra_windows_.reserve(std::size_t(window_runs - 1));
-  for (int k = 1; k < window_runs; ++k) {
-    WindowSettings s = settings;
-    s.seed = settings.seed + std::uint64_t(k);  // as calibration_fit's window_seed_settings
-    extra_windows_.emplace_back(sand, s);
-  }
+  // The seeds the calibration's maps were fitted on (calibration_fit.hpp).
+  for (int k = 1; k < window_runs; ++k) extra_windows_.emplace_back(sand, window_seed_settings(settings, k));
   // Measure the rate once at construction (a short run, not within any deadline), so the
   // first prediction's cost estimate is from this machine.
   LayerCommands probe;
@@ -147,13 +146,11 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
     if (seconds_since(t0) + planned_s > kPlanFraction * deadline_s) break;
     WindowDem& w = extra_windows_[std::size_t(k - 1)];
     const WindowResult rk = w.run(c, calibration_.silica_rolling_friction, deadline);
-    if (rk.error != PredictError::none || rk.stopped_at_deadline || rk.bins == 0) {
-      w.adopt_deposit(window_);
-      break;
-    }
+    if (rk.error != PredictError::none || rk.stopped_at_deadline || rk.bins == 0) break;
     done[std::size_t(runs++)] = rk;
   }
-  // A window that sat this layer out goes on from the first one's layer.
+  // A window that sat this layer out, or whose run did not count, goes on from the first one's
+  // layer.
   for (int k = runs; k < window_runs(); ++k) extra_windows_[std::size_t(k - 1)].adopt_deposit(window_);
   // The map is for exactly this many runs; with none for them, the most runs that have one.
   runs = calibration_.usable_runs(runs);
@@ -172,9 +169,9 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   }
 
   p.porosity = calibration_.map_window_mean(raw_sum / runs, runs);
-  const double se = std::abs(calibration_.mean_scale_or_one(runs)) * std::sqrt(se2_sum) / runs;
-  const double resid = calibration_.mean_residual_sd(runs);
-  p.porosity_sd = std::sqrt(se * se + resid * resid);
+  const Calibration::MeanMap map = calibration_.map_for(runs);
+  const double se = std::abs(map.scale) * std::sqrt(se2_sum) / runs;
+  p.porosity_sd = std::sqrt(se * se + map.residual_sd * map.residual_sd);
   std::array<double, kMaxSegments> seg{};
   for (int s = 0; s < c.segment_count; ++s)
     seg[s] = seg_runs[s] > 0 ? calibration_.map_window_mean(seg_sum[s] / seg_runs[s], runs) : p.porosity;
