@@ -11,12 +11,13 @@ shipped=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
-# One rolling candidate and two window seeds: 17 points x 2 runs, seconds.
-"$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 2 --out "$dir/cal" --json > "$dir/out.json"
+# One rolling candidate and four window seeds (so the map for 2-run means is fitted): 17 points
+# x 4 runs, seconds.
+"$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 4 --out "$dir/cal" --json > "$dir/out.json"
 python3 - "$dir/out.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-assert j["window_seeds"] == 2, j["window_seeds"]
+assert j["window_seeds"] == 4, j["window_seeds"]
 for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
     for answer in ("window_single_run", "window_seed_mean", "fitted"):
         v = j[key][answer]
@@ -41,7 +42,7 @@ for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
     assert abs(n["window_standard_error"] - se_w) < 1e-9, (key, n["window_standard_error"], se_w)
 assert len(j["points"]) >= 7 and len(j["validation"]) >= 1
 for p in j["points"] + j["validation"]:
-    assert len(p["window_mapped_runs"]) == 2, p
+    assert len(p["window_mapped_runs"]) == 4, p
     assert p["single_run_rms_error_pp"] >= 0
 assert j["silica_rolling_friction"] == 0.1
 PY
@@ -55,6 +56,16 @@ m = re.search(r"^1 \| (-?[\d.]+) \+ (-?[\d.]+) x window", sys.argv[2], re.M)
 assert m, sys.argv[2]
 assert abs(float(m[1]) - j["window_offset"]) < 6e-4 and abs(float(m[2]) - j["window_scale"]) < 6e-4, (m.groups(), j["window_offset"], j["window_scale"])
 assert "map with command terms" in sys.argv[2], sys.argv[2]
+# With 4 seeds calibrate fits the map for 2-run means (2 groups per point) and no other; the study
+# fits the same map on the same groups from the same runs: they must agree, map and rms.
+maps = j["window_mean_maps"]
+assert [m["runs"] for m in maps] == [2], maps
+m2 = re.search(r"^2 \| (-?[\d.]+) \+ (-?[\d.]+) x window \| ([\d.]+) \| ([\d.]+)", sys.argv[2], re.M)
+assert m2, sys.argv[2]
+assert abs(float(m2[1]) - maps[0]["offset"]) < 6e-4 and abs(float(m2[2]) - maps[0]["scale"]) < 6e-4, (m2.groups(), maps[0])
+assert abs(float(m2[3]) - maps[0]["grid_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
+assert abs(float(m2[4]) - maps[0]["validation_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
+assert 0 < maps[0]["residual_sd"] < 0.1, maps[0]
 PY
 # The file it wrote is this build's: predict loads it.
 "$recoat" predict --calibration "$dir/cal/calibration.json" --json | grep -q '"fidelity": "window_dem"' ||

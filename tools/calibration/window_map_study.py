@@ -6,6 +6,8 @@
    consecutive window seeds per calibration point (instead of on single runs; seeds // K means
    per point, so with 6 seeds K = 4 uses the first 4), and the rms error
    of those means on the grid and on the held-out points. K = 1 is the shipped single-run map.
+   `recoat calibrate` fits the same maps for K = 2 .. 8 (its `window_mean_maps`, which the
+   predictor uses; calibrate_cli_test checks the two agree); this goes on to every K.
 2. A map with command terms, porosity = a + b * window + c (h/h0 - 1) + d (v/v0 - 1), fitted on
    every (point, seed) run: a b near 0 says one run adds nothing to what h and v already give.
 

@@ -261,6 +261,9 @@ struct Row {
   std::vector<double> window_raw_runs;  // the same runs, raw
 };
 
+// A number for the JSON report; null when not finite (JSON has no NaN).
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 // The rms error, pp, of the mean of K runs mapped by the calibration's map for K: over every
 // row and every disjoint group of K consecutive seeds (as the map was fitted). NaN without rows.
 double mean_of_runs_rms_pp(const std::vector<Row>& rows, const firmware::Calibration& cal, int K) {
@@ -349,7 +352,6 @@ SamplingNoise sampling_noise(const std::vector<Row>& rows) {
 }
 
 json rms_json(const std::vector<Row>& rows) {
-  auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   const SamplingNoise noise = sampling_noise(rows);
   return {{"window_single_run", finite_or_null(rms_pp(rows, Answer::window_single_run))},
           {"window_seed_mean", finite_or_null(rms_pp(rows, Answer::window_seed_mean))},
@@ -466,16 +468,15 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["grid_rms_error_pp"] = rms_json(fit_rows);
   j["validation_rms_error_pp"] = rms_json(validation_rows);
   j["window_seconds"] = report.window_seconds;
-  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   j["window_mean_maps"] = json::array();
   for (const auto& m : cal.mean_maps)
     if (m.runs > 0)
       j["window_mean_maps"].push_back({{"runs", m.runs},
-                                       {"offset", finite(m.offset)},
-                                       {"scale", finite(m.scale)},
-                                       {"residual_sd", finite(m.residual_sd)},
-                                       {"grid_rms_error_pp", finite(mean_of_runs_rms_pp(fit_rows, cal, m.runs))},
-                                       {"validation_rms_error_pp", finite(mean_of_runs_rms_pp(validation_rows, cal, m.runs))}});
+                                       {"offset", finite_or_null(m.offset)},
+                                       {"scale", finite_or_null(m.scale)},
+                                       {"residual_sd", finite_or_null(m.residual_sd)},
+                                       {"grid_rms_error_pp", finite_or_null(mean_of_runs_rms_pp(fit_rows, cal, m.runs))},
+                                       {"validation_rms_error_pp", finite_or_null(mean_of_runs_rms_pp(validation_rows, cal, m.runs))}});
   for (auto* key : {"window_residual_sd", "fitted_residual_sd"})
     if (!std::isfinite(j[key].get<double>())) j[key] = nullptr;
   if (opt.json) {
