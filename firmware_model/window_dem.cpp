@@ -658,7 +658,7 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
   double particle_seconds = grains(0.0) * settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
-    const double active_mm = v * settings_.active_behind_ms * 1e-3;
+    const double active_mm = 1e3 * active_stretch_m(v);
     particle_seconds +=
         grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + active_mm + settings_.frozen_behind_mm) / v;
   }
@@ -755,7 +755,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   // Prefeed: the recoater vibrates at its start, building the pile (the full engine's prefeed).
   cruise_y_ = 0;
   const CommandSegment& first = c.segments[0];
-  active_m_ = first.speed_mm_s * 1e-3 * settings_.active_behind_ms * 1e-3;
+  active_m_ = active_stretch_m(first.speed_mm_s);
   bins_in_segment_ = 0;
   while (time_s_ < settings_.prefeed_s && !overflow_ && !diverged_) {
     if (out_of_time()) { stopped = true; break; }
@@ -771,7 +771,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     const CommandSegment& seg = c.segments[s];
     const double v = seg.speed_mm_s * 1e-3, f = seg.frequency_Hz, a = seg.amplitude_mm * 1e-3;
     const double start_y = cruise_y_;
-    active_m_ = v * settings_.active_behind_ms * 1e-3;
+    active_m_ = active_stretch_m(seg.speed_mm_s);
     // Warm-up: the pile adapts to the new commands; nothing is measured.
     while (cruise_y_ - start_y < settings_.warmup_mm * 1e-3 && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }

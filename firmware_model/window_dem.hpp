@@ -189,6 +189,8 @@ class WindowDem {
   // Grains behind the freeze line stop moving; behind the drop line they are measured and
   // dropped. Both lines move with the blade's cruise position (not its vibration).
   double freeze_line_y() const noexcept;
+  // The active stretch behind the blade at a speed, m: the speed x active_behind_ms.
+  double active_stretch_m(double speed_mm_s) const noexcept { return speed_mm_s * 1e-3 * settings_.active_behind_ms * 1e-3; }
   double drop_line_y() const noexcept;
   void retire(bool measuring) noexcept;
 
