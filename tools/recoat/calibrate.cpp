@@ -12,6 +12,7 @@
 // the fitted calibration (window DEM mapped, and the fitted tier) and compared with the full
 // engine. Options and every --json key: docs/cli.md.
 #include "tools/recoat/commands.hpp"
+#include "tools/recoat/sweep_point_porosity.hpp"
 
 #include "firmware_model/calibration_fit.hpp"
 #include "firmware_model/realtime_predictor.hpp"
@@ -225,9 +226,11 @@ std::vector<DoePoint> read_doe(const std::string& dir) {
       c.segment_count = 1;
       c.segments[0] = {ps.job_box.length_m * 1e3, ps.recoater.speed_m_s * 1e3, ps.vibration.frequency_Hz,
                        ps.vibration.amplitude_m * 1e3};
-      d.point.porosity = p["porosity_mean"].get<double>();
-      d.point.porosity_sd = number_or(p, "porosity_sd", 0.0);
-      d.point.seeds = p.value("kept_seeds", p.value("seeds", 1));
+      // Over every seed, not the Grubbs-screened porosity_mean (sweep_point_porosity.hpp says why).
+      const PointPorosity m = point_porosity_all_seeds(p, file + ": point '" + label + "'");
+      d.point.porosity = m.mean;
+      d.point.porosity_sd = m.sd;
+      d.point.seeds = m.seeds;
       out.push_back(d);
     }
   }
