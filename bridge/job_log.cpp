@@ -156,6 +156,7 @@ class Statement {
     return sqlite3_column_type(stmt_, i) == SQLITE_NULL ? std::nan("") : sqlite3_column_double(stmt_, i);
   }
   std::int64_t column_int(int i) const { return sqlite3_column_int64(stmt_, i); }
+  bool column_is_null(int i) const { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
   std::string column_text(int i) const {
     const unsigned char* t = sqlite3_column_text(stmt_, i);
     return t ? std::string(reinterpret_cast<const char*>(t), std::size_t(sqlite3_column_bytes(stmt_, i))) : "";
@@ -286,6 +287,12 @@ CREATE INDEX events_by_job ON events(job_id);
 ALTER TABLE predictions ADD COLUMN model TEXT NOT NULL DEFAULT '';
 DROP INDEX events_by_job;
 CREATE INDEX events_by_job_reason ON events(job_id, reason);
+)sql"},
+    // Version 3: how many window DEM runs (seeds) were averaged into each answer (the bridge's
+    // --window-runs; 0 when the answer is not the window's). NULL for layers logged before it:
+    // unknown, not 0.
+    {3, R"sql(
+ALTER TABLE predictions ADD COLUMN window_runs INTEGER;
 )sql"},
 };
 static_assert(std::size(kMigrations) == std::size_t(kLogSchemaVersion),
@@ -478,7 +485,8 @@ struct JobLog::Impl {
         .bind(9, firmware::predict_error_name(p.error))
         .bind(10, message_text(p.message))
         .bind(11, r.predicted_utime)
-        .bind(12, r.model);
+        .bind(12, r.model)
+        .bind(13, std::int64_t(p.window_runs));
     return run(insert_prediction, why);
   }
 
@@ -546,8 +554,8 @@ JobLog::JobLog(const std::string& path) : impl_(std::make_unique<Impl>()) {
                                  "frequency_Hz, amplitude_mm) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)");
     m.insert_prediction = Statement(db, path,
                                     "INSERT INTO predictions(job_id, layer, porosity, porosity_sd, profile, fidelity, "
-                                    "compute_s, deadline_met, error, message, predicted_utime, model) "
-                                    "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+                                    "compute_s, deadline_met, error, message, predicted_utime, model, window_runs) "
+                                    "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
     m.insert_command = Statement(db, path,
                                  "INSERT INTO commands(received_utime, utime, channel, job_id, layer, speed_mm_s, "
                                  "frequency_Hz, amplitude_mm, event, thickness_mm, silica_mass_fraction, "
@@ -566,8 +574,9 @@ JobLog::JobLog(const std::string& path) : impl_(std::make_unique<Impl>()) {
                                      "SELECT l.job_id, l.layer, p.porosity, p.porosity_sd, p.fidelity, p.deadline_met, "
                                      "p.compute_s, p.error, p.message, l.thickness_mm, l.silica_mass_fraction, "
                                      "l.segment_count, s.speed_mm_s, s.frequency_Hz, s.amplitude_mm, ") +
-                                 (version >= 2 ? "p.model" : "''") +
-                                 ", l.pass_end_utime FROM layers l "
+                                 (version >= 2 ? "p.model" : "''") + ", l.pass_end_utime, " +
+                                 (version >= 3 ? "p.window_runs" : "NULL") +
+                                 " FROM layers l "
                                  "LEFT JOIN predictions p USING (job_id, layer) "
                                  "LEFT JOIN layer_segments s ON s.job_id = l.job_id AND s.layer = l.layer "
                                  "AND s.segment = 0 WHERE l.job_id = ?1 ORDER BY l.layer";
@@ -701,6 +710,7 @@ std::vector<LoggedLayer> JobLog::layers(const std::string& job_id) const {
     l.amplitude_mm = s.column_double(14);
     l.model = s.column_text(15);
     l.pass_end_utime = s.column_int(16);
+    l.window_runs = s.column_is_null(17) ? -1 : int(s.column_int(17));
     out.push_back(std::move(l));
   }
   if (rc != SQLITE_DONE) m.read_failed(rc, "the layers of job " + job_id);

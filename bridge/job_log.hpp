@@ -24,7 +24,7 @@
 
 namespace recoat::bridge {
 
-inline constexpr int kLogSchemaVersion = 2;
+inline constexpr int kLogSchemaVersion = 3;
 
 // One committed layer as `recoat report` shows it: the prediction beside the commands that
 // matter most for porosity. Values the log does not hold (no answer) are NaN.
@@ -46,6 +46,7 @@ struct LoggedLayer {
   double amplitude_mm = 0;
   std::string model;                 // empty for layers logged before schema version 2
   std::int64_t pass_end_utime = 0;
+  int window_runs = -1;              // window DEM runs averaged (0: not the window's); -1 before schema version 3
 };
 
 // Where a job stands in the log (for resuming after a restart).

@@ -114,6 +114,7 @@ LayerRecord sample_layer(const std::string& job_id, std::uint32_t layer) {
   r.prediction.fidelity = firmware::Fidelity::window_dem;
   r.prediction.compute_s = 0.27;
   r.prediction.deadline_met = true;
+  r.prediction.window_runs = 2;
   std::snprintf(r.prediction.message.data(), r.prediction.message.size(), "%s", "");
   r.model = "realtime";
   r.predicted_utime = r.received_utime + 270'000;
@@ -213,6 +214,7 @@ TEST_CASE("Every record type comes back from the log as it was written", "[bridg
   CHECK(l.frequency_Hz == 100.0);
   CHECK(l.amplitude_mm == 0.05);
   CHECK(l.model == "realtime");
+  CHECK(l.window_runs == 2);
   CHECK(l.pass_end_utime == layer.pass_end_utime);
   CHECK(log.event_counts("demo-0001") == std::map<std::string, std::int64_t>{{"layer_skipped", 1}, {"resumed", 1}});
   CHECK(log.event_counts("another-job").empty());
@@ -233,10 +235,10 @@ TEST_CASE("Every record type comes back from the log as it was written", "[bridg
         std::vector<std::vector<std::string>>{{"0", "100.0", "160.0", "100.0", "0.05"},
                                               {"1", "80.0", "120.0", "0.0", "0.0"}});
   CHECK(raw.rows("SELECT porosity, porosity_sd, profile, fidelity, compute_s, deadline_met, error, message, model, "
-                 "predicted_utime FROM predictions") ==
+                 "predicted_utime, window_runs FROM predictions") ==
         std::vector<std::vector<std::string>>{{"0.41", "0.044", "[0.4,0.41,0.4251]", "window_dem", "0.27", "1", "none",
                                                "fitted tier: deadline", "realtime",
-                                               std::to_string(layer.predicted_utime)}});
+                                               std::to_string(layer.predicted_utime), "2"}});
   CHECK(raw.value("SELECT json_extract(profile, '$[2]') FROM predictions") == "0.4251");
   CHECK(raw.rows("SELECT received_utime, utime, channel, job_id, layer, speed_mm_s, frequency_Hz, amplitude_mm, event, "
                  "thickness_mm, silica_mass_fraction, pass_length_mm, sand_lot FROM commands ORDER BY id") ==
@@ -308,7 +310,7 @@ TEST_CASE("A batch is one transaction: a failing record leaves nothing of its ba
   CHECK(log.progress("demo-0001")->last_layer == 1);
 }
 
-TEST_CASE("A version-1 log is migrated to version 2 on open with its rows kept", "[bridge][job_log]") {
+TEST_CASE("A version-1 log is migrated to the current version on open with its rows kept", "[bridge][job_log]") {
   TempDir tmp;
   const std::string path = tmp.file("v1.db");
   bridge::create_schema_at_version(path, 1);
@@ -328,25 +330,57 @@ TEST_CASE("A version-1 log is migrated to version 2 on open with its rows kept",
 
   {
     JobLog log(path);
-    CHECK(log.schema_version() == 2);
+    CHECK(log.schema_version() == 3);
     const auto layers = log.layers("old-job");
     REQUIRE(layers.size() == 1);
     CHECK(layers[0].porosity == 0.43);
     CHECK(layers[0].speed_mm_s == 150);
-    CHECK(layers[0].model.empty());  // unknown for layers logged before version 2
+    CHECK(layers[0].model.empty());        // unknown for layers logged before version 2
+    CHECK(layers[0].window_runs == -1);    // and the runs before version 3
     CHECK(log.event_counts("old-job") == std::map<std::string, std::int64_t>{{"out_of_range", 1}});
     REQUIRE(log.write({sample_layer("old-job", 1)}));
     CHECK(log.progress("old-job")->last_layer == 1);
   }
 
   RawDb raw(path);
-  CHECK(raw.value("PRAGMA user_version") == "2");
+  CHECK(raw.value("PRAGMA user_version") == "3");
   CHECK(raw.count("pragma_table_info('predictions') WHERE name = 'model'") == 1);
+  CHECK(raw.count("pragma_table_info('predictions') WHERE name = 'window_runs'") == 1);
   CHECK(raw.count("sqlite_master WHERE type = 'index' AND name = 'events_by_job_reason'") == 1);
   CHECK(raw.count("sqlite_master WHERE type = 'index' AND name = 'events_by_job'") == 0);
-  CHECK(raw.rows("SELECT layer, porosity, model FROM predictions ORDER BY layer") ==
-        std::vector<std::vector<std::string>>{{"0", "0.43", ""}, {"1", "0.411", "realtime"}});
+  CHECK(raw.rows("SELECT layer, porosity, model, quote(window_runs) FROM predictions ORDER BY layer") ==
+        std::vector<std::vector<std::string>>{{"0", "0.43", "", "NULL"}, {"1", "0.411", "realtime", "2"}});
   CHECK(raw.count("events") == 1);
+  CHECK(raw.value("PRAGMA integrity_check") == "ok");
+}
+
+TEST_CASE("A version-2 log gains window_runs (NULL for its old rows) on open", "[bridge][job_log]") {
+  TempDir tmp;
+  const std::string path = tmp.file("v2.db");
+  bridge::create_schema_at_version(path, 2);
+  {
+    RawDb raw(path);
+    CHECK(raw.count("pragma_table_info('predictions') WHERE name = 'window_runs'") == 0);
+    raw.exec("INSERT INTO jobs VALUES('old-job', 'lot-1', 100, 101)");
+    raw.exec("INSERT INTO layers VALUES('old-job', 0, 100, 200, 201, 0.3, 0.25, 'rough_floor', 180, 1)");
+    raw.exec("INSERT INTO predictions VALUES('old-job', 0, 0.43, 0.05, '[0.43]', 'window_dem', 0.3, 1, 'none', '', "
+             "300, 'realtime')");
+  }
+  {
+    JobLog log(path);
+    CHECK(log.schema_version() == 3);
+    CHECK(log.layers("old-job")[0].model == "realtime");
+    CHECK(log.layers("old-job")[0].window_runs == -1);
+    auto fitted = sample_layer("old-job", 1);
+    fitted.prediction.fidelity = firmware::Fidelity::fitted;
+    fitted.prediction.window_runs = 0;  // the fitted tier's answer: no window run
+    REQUIRE(log.write({fitted}));
+    CHECK(log.layers("old-job")[1].window_runs == 0);
+  }
+  RawDb raw(path);
+  CHECK(raw.value("PRAGMA user_version") == "3");
+  CHECK(raw.rows("SELECT layer, quote(window_runs) FROM predictions ORDER BY layer") ==
+        std::vector<std::vector<std::string>>{{"0", "NULL"}, {"1", "0"}});
   CHECK(raw.value("PRAGMA integrity_check") == "ok");
 }
 
@@ -365,6 +399,7 @@ TEST_CASE("A version-1 log opened read-only is read as it is, without migrating 
   CHECK(log.schema_version() == 1);
   REQUIRE(log.layers("old-job").size() == 1);
   CHECK(log.layers("old-job")[0].model.empty());
+  CHECK(log.layers("old-job")[0].window_runs == -1);
   CHECK(std::isnan(log.layers("old-job")[0].speed_mm_s));  // no segment row was written
   CHECK_FALSE(log.write({sample_layer("old-job", 1)}));
   RawDb raw(path);
@@ -384,11 +419,11 @@ TEST_CASE("A log with a newer schema is refused, naming the path and both versio
     INFO(m);
     CHECK(m.find(path) != std::string::npos);
     CHECK(m.find("99") != std::string::npos);
-    CHECK(m.find("this build's 2") != std::string::npos);
+    CHECK(m.find("this build's 3") != std::string::npos);
   }
   CHECK(RawDb(path).value("PRAGMA user_version") == "99");  // left as found
   CHECK_THROWS_WITH(bridge::create_schema_at_version(path, 1), Catch::Contains(path) && Catch::Contains("99"));
-  CHECK_THROWS_WITH(bridge::create_schema_at_version(tmp.file("x.db"), 3), Catch::Contains("0..2"));
+  CHECK_THROWS_WITH(bridge::create_schema_at_version(tmp.file("x.db"), 4), Catch::Contains("0..3"));
 }
 
 TEST_CASE("A file that is not a database is refused with its path", "[bridge][job_log]") {
@@ -434,7 +469,7 @@ TEST_CASE("A read-only URI reads the log and refuses writes, saying read-only", 
     JobLog log(uri);
     CHECK(log.read_only());
     CHECK(log.path() == uri);
-    CHECK(log.schema_version() == 2);
+    CHECK(log.schema_version() == 3);
     CHECK(log.layers("demo-0001").size() == 2);
     CHECK(log.latest_job()->last_layer == 1);
     CHECK_FALSE(log.write({sample_layer("demo-0001", 2)}));

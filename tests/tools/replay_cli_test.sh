@@ -38,6 +38,9 @@ grep -q '"duplicate_layer": 2' <<<"$again" || fail "the last layer's PASS_START 
 report=$("$recoat" report "$work/demo.db" --chart "$work/chart.svg")
 grep -q "job demo-0001 .*: $layers layers" <<<"$report" || fail "report: $report"
 grep -q "<svg" "$work/chart.svg" || fail "report wrote no chart"
+# The log keeps how many window runs made each answer (schema version 3): 1 for every layer here.
+report_json=$("$recoat" report "$work/demo.db" --json)
+[ "$(count '"window_runs": 1' "$report_json")" = "$layers" ] || fail "report: not every layer has window_runs 1"
 
 size=$(stat -c %s "$demo")
 head -c $((size - 37)) "$demo" >"$work/truncated.lcmlog"

@@ -173,7 +173,9 @@ void add_report_command(CLI::App& app) {
                                  {"deadline_met", l.deadline_met},
                                  {"compute_s", number_or_null(l.compute_s)},
                                  {"thickness_mm", number_or_null(l.thickness_mm)},
-                                 {"speed_mm_s", number_or_null(l.speed_mm_s)}});
+                                 {"speed_mm_s", number_or_null(l.speed_mm_s)},
+                                 {"window_runs", l.window_runs < 0 ? nlohmann::json(nullptr)
+                                                                   : nlohmann::json(l.window_runs)}});
         j["events"] = nlohmann::json::object();
         for (const auto& [reason, n] : events) j["events"][reason] = n;
         j["chart"] = charted ? nlohmann::json(chart_path) : nlohmann::json(nullptr);
