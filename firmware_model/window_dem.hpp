@@ -83,9 +83,18 @@ struct WindowSettings {
   double active_behind_ms = 10.0;
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
   double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
-  double measure_mm = 2.0;        // travel per segment that is measured
+  // Travel per segment that is measured. One run's scatter is counting noise (its variance
+  // halves from 2 to 4 mm: raw sd 2.36 -> 1.69 pp over the design, 24 seeds a point), so the
+  // measured stretch is where the time goes: 4 mm since 2026-12-18 (was 2), paid for by the
+  // softer contacts below (docs/accuracy.md, "Softer and longer").
+  double measure_mm = 4.0;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
-  double stiffness_factor = 0.1;  // Young's modulus of the sand x this
+  // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 40 % fewer steps
+  // (the step goes as E^-1/2), the mean overlap 0.4 % of the smaller diameter (0.2 % at 0.1),
+  // under the 1 % below which a packing's bulk behaviour does not depend on the stiffness
+  // (Lommen, Schott & Lodewijks, Particuology 12 (2014) 107), and the same error over the
+  // design (one run: 2.41 against 2.28 pp rms on the grid, 3.33 against 3.37 held out).
+  double stiffness_factor = 0.03;
   double step_fraction = 0.3;     // time step / Rayleigh time of the smallest grain
   double particle_scale = 1.0;    // grain diameters x this (changes the gap / diameter ratio!)
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile

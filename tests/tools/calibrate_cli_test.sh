@@ -71,6 +71,24 @@ PY
 "$recoat" predict --calibration "$dir/cal/calibration.json" --json | grep -q '"fidelity": "window_dem"' ||
   { echo "predict did not answer with the new calibration at window_dem"; exit 1; }
 
+# A calibration for other window settings: the file is tied to them, so predict loads it with
+# the same --window and refuses it without.
+"$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 1 --window measure_mm=1.0 \
+  --out "$dir/cal_short" > /dev/null
+"$recoat" predict --calibration "$dir/cal_short/calibration.json" --window measure_mm=1.0 --json |
+  grep -q '"fidelity": "window_dem"' || { echo "predict did not load a calibration made for its --window"; exit 1; }
+set +e
+err=$("$recoat" predict --calibration "$dir/cal_short/calibration.json" --json 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] && grep -q "hash" <<<"$err" || { echo "a calibration for other settings was used (exit $rc): $err"; exit 1; }
+# A setting the core refuses exits 2 before anything runs (no design, no window run).
+set +e
+err=$("$recoat" calibrate --points "$shipped" --window width_mm=0.1 --out "$dir/cal_bad" 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "--window width_mm=0.1: exit $rc, expected 2"; exit 1; }
+grep -q "width" <<<"$err" || { echo "--window width_mm=0.1: message was: $err"; exit 1; }
+[ ! -e "$dir/cal_bad/calibration.json" ] || { echo "a refused --window still wrote a calibration"; exit 1; }
+
 set +e
 err=$("$recoat" calibrate --points "$shipped" --doe "$dir" 2>&1); rc=$?
 set -e

@@ -12,6 +12,7 @@
 // the fitted calibration (window DEM mapped, and the fitted tier) and compared with the full
 // engine. Options and every --json key: docs/cli.md.
 #include "tools/recoat/commands.hpp"
+#include "tools/recoat/realtime_common.hpp"
 #include "tools/recoat/sweep_point_porosity.hpp"
 
 #include "firmware_model/calibration_fit.hpp"
@@ -52,6 +53,7 @@ struct CalibrateOptions {
   int jobs = 2;
   int seeds = 8;  // the shipped calibration's (its engine seed sd of 2-4 pp needs them)
   int window_seeds = 24;  // the shipped calibration's: 6 move the report by tenths of a point
+  std::vector<std::string> window;  // --window KEY=VALUE: the window settings to calibrate for
   bool quick = false;
   bool json = false;
   // The stand-in for the clumps' shape is a rolling friction on the silica spheres: the engine's
@@ -165,11 +167,6 @@ struct DoePoint {
   std::string sweep, label;
   std::vector<std::string> overrides;  // the sweep's --set list
 };
-
-double number_or(const json& j, const char* key, double fallback) {
-  auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
-}
 
 // Reads every DIR/<sub>/sweep.json: each point's commands are taken from the scene the sweep ran
 // (its scene, --set overrides and the point's swept values, parsed as the sweep parsed them), so
@@ -382,6 +379,9 @@ void print_rows(const char* title, const std::vector<Row>& rows) {
 
 int run_calibrate(const CalibrateOptions& opt) {
   if (!opt.doe_dir.empty() && !opt.points_file.empty()) throw BadInput("--doe and --points: give one source of points");
+  // Read (and checked by the core) before the design runs: a typo must not cost hours of engine runs.
+  const firmware::WindowSettings settings = window_settings(opt.window);
+  { const firmware::WindowDem check(firmware::SandAndMachine{}, settings); }
   std::string doe_dir = !opt.points_file.empty() ? opt.points_file : opt.doe_dir;
   if (doe_dir.empty()) {
     doe_dir = opt.out_dir + (opt.quick ? "/doe_quick" : "/doe");
@@ -400,7 +400,6 @@ int run_calibrate(const CalibrateOptions& opt) {
       break;
     }
 
-  const firmware::WindowSettings settings;
   const firmware::SandAndMachine sand;
   const std::vector<double> candidates = opt.quick ? std::vector<double>{0.10, 0.20} : opt.rolling;
   const int window_seeds = opt.quick ? 1 : opt.window_seeds;
@@ -538,6 +537,10 @@ void add_calibrate_command(CLI::App& app) {
                   "candidate silica rolling frictions for the window (default 0.05,0.1,0.15,0.2,0.3,0.4,0.5)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--window", opt->window,
+                  "a window DEM setting to calibrate for, KEY=VALUE (repeatable; the keys of recoat predict --window); "
+                  "default: the shipped settings")
+      ->take_all();
   cmd->add_flag("--quick", opt->quick, "a tiny design (7 + 1 points, 1 seed, smaller job) to check the command works");
   cmd->add_flag("--json", opt->json, "print one JSON document on stdout (progress stays on stderr)");
   cmd->callback([opt] {
