@@ -84,12 +84,14 @@ struct WindowSettings {
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
   double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
   // Travel per segment that is measured. One run's scatter is counting noise (its variance
-  // halves from 2 to 4 mm: raw sd 2.36 -> 1.69 pp over the design, 24 seeds a point), so the
-  // measured stretch is where the time goes: 4 mm since 2026-12-18 (was 2), paid for by the
-  // softer contacts below (docs/accuracy.md, "Softer and longer").
-  double measure_mm = 4.0;
+  // goes as 1 / the stretch: raw sd 2.34 / 1.92 / 1.69 pp at 2 / 3 / 4 mm with E x 0.03, over
+  // the design at 24 seeds a point), so a longer stretch buys accuracy with time. 3 mm since
+  // 2026-12-18 (was 2): with the softer contacts below it costs what 2 mm did (bench p99 0.72 s,
+  // demo replay 12.6x the recorded pace); 4 mm is 15-20 % dearer on the bench's layers and
+  // replays at 9x, under the bridge's 10x (docs/accuracy.md, "Softer and longer").
+  double measure_mm = 3.0;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
-  // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 40 % fewer steps
+  // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 45 % fewer steps
   // (the step goes as E^-1/2), the mean overlap 0.4 % of the smaller diameter (0.2 % at 0.1),
   // under the 1 % below which a packing's bulk behaviour does not depend on the stiffness
   // (Lommen, Schott & Lodewijks, Particuology 12 (2014) 107), and the same error over the

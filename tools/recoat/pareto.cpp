@@ -69,7 +69,8 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
   with("window short (2 mm measured, the default until 2026-12-18)", [](auto& s) { s.measure_mm = 2.0; });
-  with("window long (6 mm measured)", [](auto& s) { s.measure_mm = 6.0; });
+  with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
+  with("window longer (6 mm measured)", [](auto& s) { s.measure_mm = 6.0; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
   // The calibration's silica rolling friction is a fitted choice among candidates from 0.05, the
