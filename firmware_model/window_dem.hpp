@@ -86,8 +86,9 @@ struct WindowSettings {
   // Travel per segment that is measured. One run's scatter is counting noise (its variance
   // goes as 1 / the stretch: raw sd 2.34 / 1.92 / 1.69 pp at 2 / 3 / 4 mm with E x 0.03, over
   // the design at 24 seeds a point), so a longer stretch buys accuracy with time. 3 mm since
-  // 2026-12-18 (was 2): with the softer contacts below it costs what 2 mm did (bench p99 0.72 s,
-  // demo replay 12.6x the recorded pace); 4 mm is 15-20 % dearer on the bench's layers and
+  // 2026-12-18 (was 2): with the softer contacts below it costs about what 2 mm did (bench p50
+  // 0.45-0.49 s and p99 0.79-0.88 s against 0.49-0.52 and 0.73-0.78, interleaved; demo replay
+  // 12.0x and 11.7x the recorded pace); 4 mm is 15-20 % dearer on the bench's layers and
   // replays at 9x, under the bridge's 10x (docs/accuracy.md, "Softer and longer").
   double measure_mm = 3.0;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
