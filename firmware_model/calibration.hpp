@@ -26,7 +26,10 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     4 ms at 200 mm/s: grains froze before they had fallen to the bed), and the hopper is fed at
 //     a rate in time (feed_trials_per_mm2_us), where 1 and 2 fed 8 trials at each rebuild of the
 //     contact list (so a wider skin, a smaller step or a wider window fed less sand).
-inline constexpr int kRealtimeModelVersion = 3;
+//  4: a silica sphere is the height of the clump it stands for lying flat (silica_sphere_scale
+//     0.92 of the equal-volume diameter), with the clump's mass and counted volume; 3 used the
+//     equal-volume sphere.
+inline constexpr int kRealtimeModelVersion = 4;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

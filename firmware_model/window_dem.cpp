@@ -104,12 +104,16 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   positive(s.stiffness_factor, "stiffness_factor");
   positive(s.step_fraction, "step_fraction");
   positive(s.particle_scale, "particle_scale");
+  positive(s.silica_sphere_scale, "silica_sphere_scale");
+  if (s.silica_sphere_scale < 0.5 || s.silica_sphere_scale > 1.5)
+    throw std::invalid_argument("window settings: silica_sphere_scale = " + std::to_string(s.silica_sphere_scale) +
+                                " is outside 0.5-1.5 (a clump's extents lie within 0.8-1.4 of its equal-volume diameter)");
   if (!(s.warmup_mm >= 0)) throw std::invalid_argument("window settings: warmup_mm must be >= 0");
   if (!(s.prefeed_s >= 0)) throw std::invalid_argument("window settings: prefeed_s must be >= 0");
   if (s.step_fraction > 0.5)
     throw std::invalid_argument("window settings: step_fraction = " + std::to_string(s.step_fraction) +
                                 " is above 0.5 of the Rayleigh time (unstable)");
-  const double d_max_mm = sand.max_diameter_mm * s.particle_scale;
+  const double d_max_mm = sand.max_diameter_mm * s.particle_scale * std::max(1.0, s.silica_sphere_scale);
   d_max_m_ = d_max_mm * 1e-3;
   // A sphere must not touch two images of another across the periodic width.
   if (s.width_mm < 2.2 * d_max_mm)
@@ -169,10 +173,12 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
 
   // Time step: a fraction of the Rayleigh time of the smallest (scaled) grain at the softened
   // modulus (PHYSICS.md §3; the same rule as the full engine).
-  const double r_min = 0.5e-3 * sand.min_diameter_mm * s.particle_scale;
-  const double rho_min = std::min(sand.silica_density_kg_m3, sand.ceramsite_density_kg_m3);
-  dt_ = s.step_fraction * contact::rayleigh_time(r_min, rho_min, sand.youngs_modulus_Pa * s.stiffness_factor,
-                                                 sand.poisson_ratio);
+  // A silica stand-in of scale k has radius x k and the clump's mass, so its density is / k^3.
+  const double r_min = 0.5e-3 * sand.min_diameter_mm * s.particle_scale, k = s.silica_sphere_scale;
+  const double E_soft = sand.youngs_modulus_Pa * s.stiffness_factor;
+  dt_ = s.step_fraction *
+        std::min(contact::rayleigh_time(r_min, sand.ceramsite_density_kg_m3, E_soft, sand.poisson_ratio),
+                 contact::rayleigh_time(r_min * k, sand.silica_density_kg_m3 / (k * k * k), E_soft, sand.poisson_ratio));
   // The feed's trials per step: its rate over the top band of the slot (the width across, the
   // slot less a largest grain along y, as feed() draws them).
   const double band_mm2 = s.width_mm * std::max(0.0, sand.slot_width_mm - d_max_mm);
@@ -222,7 +228,7 @@ int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t m
   material_[i] = material;
   state_[i] = state;
   const double rho = material == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
-  const double m = rho * 4.0 / 3.0 * kPi * r * r * r;
+  const double m = rho * 4.0 / 3.0 * kPi * r * r * r * volume_factor_[material];
   mass_[i] = state == kMobile ? m : 0.0;
   inv_mass_[i] = state == kMobile ? 1.0 / m : 0.0;
   inv_inertia_[i] = state == kMobile ? 1.0 / (0.4 * m * r * r) : 0.0;
@@ -339,7 +345,7 @@ bool WindowDem::overlaps_any(double x, double y, double z, double r) const noexc
 // per call; a grain goes in where it overlaps nothing, falling at the pour speed. Grains inserted
 // this call are checked against each other too (they enter the grid at once).
 void WindowDem::feed(double y_front, double vy_recoater) noexcept {
-  const double d_max = sand_.max_diameter_mm * 1e-3 * settings_.particle_scale;
+  const double d_max = d_max_m_;
   const double y0 = y_front + 0.5 * d_max, y1 = y_front + sand_.slot_width_mm * 1e-3 - 0.5 * d_max;
   const double z_top = (sand_.slot_height_mm + settings_.feed_height_mm) * 1e-3;
   // Trials at a fixed rate in time and over the band's area (feed_trials_per_mm2_us), owed since
@@ -348,9 +354,11 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
   const int trials = int(feed_trials_owed_);
   feed_trials_owed_ -= trials;
   for (int trial = 0; trial < trials; ++trial) {
-    const double d = draw_diameter_m(), r = 0.5 * d;
+    const double d = draw_diameter_m();
+    double r = 0.5 * d;
     const double x = uniform() * width_m_, y = y0 + uniform() * (y1 - y0), z = z_top - r - uniform() * 0.5 * d_max;
     const std::uint8_t mat = uniform() < silica_number_fraction_ ? kSilica : kCeramsite;
+    if (mat == kSilica) r *= settings_.silica_sphere_scale;
     if (overlaps_any(x, y, z, r)) continue;
     const int i = add_sphere(x, y, z, r, mat, kMobile);
     if (i < 0) return;
@@ -577,7 +585,7 @@ void WindowDem::retire(bool measuring) noexcept {
         const int b = int((y_[i] - measure_y0_) / bin_m);
         if (b < bins_in_segment_) {
           bin_volume_m3_[std::size_t(bin_base_ + b)] +=
-              sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0);
+              sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0) * volume_factor_[material_[i]];
           // The next layer's substrate: what reaches into this layer's slab or lies within a
           // grain of its bottom (so an empty layer still leaves the layer below it).
           if (record_deposit_ && z_[i] + radius_[i] > -thickness_m_ - d_max_m_ && deposit_count_ < settings_.capacity / 4) {
@@ -681,6 +689,8 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   lost_ahead_ = 0;
   rolling_[kCeramsite] = sand_.ceramsite_rolling_friction;
   rolling_[kSilica] = silica_rolling_friction;
+  volume_factor_[kCeramsite] = 1;
+  volume_factor_[kSilica] = 1 / (settings_.silica_sphere_scale * settings_.silica_sphere_scale * settings_.silica_sphere_scale);
   thickness_m_ = c.thickness_mm * 1e-3;
   // Mass fraction to number fraction, both sands having the same size distribution.
   {

@@ -100,6 +100,16 @@ struct WindowSettings {
   double stiffness_factor = 0.03;
   double step_fraction = 0.3;     // time step / Rayleigh time of the smallest grain
   double particle_scale = 1.0;    // grain diameters x this (changes the gap / diameter ratio!)
+  // The shape stand-in's size: a silica sphere's diameter / the equal-volume diameter of the
+  // clump it stands for. It keeps the clump's mass, and its volume counted in the porosity is
+  // the clump's (so the layer holds the same sand); only the room it takes changes. 0.92 (model
+  // version 4): the height of the engine's clumps lying on their broad face, their extent along
+  // the shortest principal axis averaged over the default scene's six templates (0.875-0.986;
+  // tests/sim/factory/test_clump_templates.cpp checks it). Under a blade gap of 1.5-2.3 grain
+  // diameters that height, not the volume, decides what passes: the engine's layer gets denser
+  // with more silica at 160-200 mm/s, the equal-volume sphere's did not (docs/accuracy.md,
+  // "Model version 4").
+  double silica_sphere_scale = 0.92;
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
@@ -114,7 +124,7 @@ struct WindowSettingField {
   const char* name;
   double WindowSettings::*member;
 };
-inline constexpr std::array<WindowSettingField, 12> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 13> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -127,6 +137,7 @@ inline constexpr std::array<WindowSettingField, 12> kWindowSettingFields = {{
     {"step_fraction", &WindowSettings::step_fraction},
     {"particle_scale", &WindowSettings::particle_scale},
     {"prefeed_s", &WindowSettings::prefeed_s},
+    {"silica_sphere_scale", &WindowSettings::silica_sphere_scale},
 }};
 
 // What one run of the window measured.
@@ -168,6 +179,7 @@ class WindowDem {
 
   const WindowSettings& settings() const { return settings_; }
   const SandAndMachine& sand() const { return sand_; }
+  double time_step_s() const { return dt_; }
 
  private:
   static constexpr int kSlots = 16;              // tangential springs per sphere (partners above it)
@@ -259,6 +271,7 @@ class WindowDem {
   std::uint64_t step_ = 0;  // steps of this run (slot stamps)
   double time_s_ = 0, cruise_y_ = 0, silica_number_fraction_ = 0;
   double rolling_[2] = {0, 0};
+  double volume_factor_[2] = {1, 1};  // a material's counted volume / its sphere's (silica_sphere_scale)
   int lost_ahead_ = 0;
   bool overflow_ = false, diverged_ = false;
 };

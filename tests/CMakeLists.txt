@@ -59,6 +59,12 @@ add_test(NAME tools.calibrate_command_keeps_its_contract
                  ${PROJECT_SOURCE_DIR}/tools/recoat/data/calibration.json)
 set_tests_properties(tools.calibrate_command_keeps_its_contract PROPERTIES TIMEOUT 300)
 
+# tools/calibration/merge_engine_seeds.py pools new engine seeds into a calibration file's points
+# exactly and refuses overlapping seeds (tests/tools/merge_engine_seeds_test.py).
+add_test(NAME tools.merge_engine_seeds_pools_exactly
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/merge_engine_seeds_test.py
+                 ${PROJECT_SOURCE_DIR}/tools/recoat/data/calibration.json)
+
 # The bridge across processes over udpm:// in a private network namespace, with the real
 # lcm-logger and lcm-logplayer (tests/bridge/udpm_test.sh); and SIGKILL at 20 random moments
 # (tests/bridge/sigkill_test.sh) on the demo job's log, written at build time.

@@ -92,6 +92,26 @@ TEST_CASE("Window settings that cannot work are refused at construction", "[wind
   s = quick_settings();
   s.active_behind_ms = -1;
   REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("active_behind_ms"));
+  s = quick_settings();
+  s.silica_sphere_scale = 0.4;  // no clump is that flat: a typo, not a shape
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("silica_sphere_scale"));
+}
+
+TEST_CASE("A silica stand-in keeps its clump's mass, so its Rayleigh time goes as k^-1/2", "[window_dem]") {
+  // Rayleigh time ~ R sqrt(rho / G) (PHYSICS.md section 3). A stand-in of scale k has radius k R
+  // and the clump's mass, so density rho / k^3: its Rayleigh time is k^-1/2 that of the
+  // equal-volume sphere. Above k = 1 it is the smallest grain's and sets the step; below 1 the
+  // ceramsite's does (denser, so longer than silica's at k = 1: sqrt(3030 / 2650)). Relative
+  // 1e-12: the same formula, rounding only.
+  WindowSettings s = quick_settings();
+  s.silica_sphere_scale = 1.0;  // the equal-volume sphere
+  const double dt1 = WindowDem(SandAndMachine{}, s).time_step_s();
+  s.silica_sphere_scale = 1.2;
+  CHECK(WindowDem(SandAndMachine{}, s).time_step_s() == Approx(dt1 / std::sqrt(1.2)).epsilon(1e-12));
+  s.silica_sphere_scale = 0.8;
+  const SandAndMachine sand;
+  CHECK(WindowDem(SandAndMachine{}, s).time_step_s() ==
+        Approx(dt1 * std::sqrt(sand.ceramsite_density_kg_m3 / sand.silica_density_kg_m3)).epsilon(1e-12));
 }
 
 TEST_CASE("The settings hash ties a calibration to the model, not to the sample", "[window_dem]") {
@@ -104,6 +124,9 @@ TEST_CASE("The settings hash ties a calibration to the model, not to the sample"
   REQUIRE(a.hash() != b.hash());
   b = a;
   b.active_behind_ms = 5;
+  REQUIRE(a.hash() != b.hash());
+  b = a;
+  b.silica_sphere_scale = 1.0;
   REQUIRE(a.hash() != b.hash());
 }
 

@@ -73,6 +73,7 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window longer (6 mm measured)", [](auto& s) { s.measure_mm = 6.0; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
+  with("window silica as equal-volume spheres (model version 3)", [](auto& s) { s.silica_sphere_scale = 1.0; });
   // The calibration's silica rolling friction is a fitted choice among candidates from 0.05, the
   // engine's own (model version 3 fits 0.05: the shape stand-in adds nothing there); this point
   // prices a strong stand-in instead.

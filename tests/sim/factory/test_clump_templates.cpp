@@ -2,8 +2,11 @@
 // irregular but connected (a grain must be one rigid piece).
 #include "sim/factory/clump_templates.hpp"
 
+#include "firmware_model/window_dem.hpp"
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -78,4 +81,29 @@ TEST_CASE("A clump template from given spheres is normalised to equivalent diame
 
 TEST_CASE("A silica-like clump with an impossible element count is refused") {
   CHECK_THROWS_WITH(make_silica_like_clump(0, 1), Catch::Contains("elements must be in [1, 200]"));
+}
+
+TEST_CASE("The window's silica stand-in is as high as the default sand's clumps lying flat") {
+  // firmware_model/window_dem.hpp, silica_sphere_scale: a silica sphere in the window is the
+  // height of a clump lying on its broad face, its extent along its shortest principal axis,
+  // averaged over the default scene's six templates (15 elements, seeds 1..6,
+  // sim/scene/default_scene.toml). If the clump generator or the scene's templates change, this
+  // fails and the window's default (and its calibration) must follow. 0.005: the setting is
+  // quoted to two decimals.
+  double sum = 0;
+  for (int v = 0; v < 6; ++v) {
+    const ClumpShape c = make_silica_like_clump(15, 1 + std::uint64_t(v));
+    double shortest = 1e9;
+    for (int k = 0; k < 3; ++k) {
+      double lo = 1e9, hi = -1e9;
+      for (std::size_t i = 0; i < c.element_count(); ++i) {
+        lo = std::min(lo, c.element_offsets_m[i][k] - c.element_radii_m[i]);
+        hi = std::max(hi, c.element_offsets_m[i][k] + c.element_radii_m[i]);
+      }
+      shortest = std::min(shortest, hi - lo);
+    }
+    CHECK(shortest < 1.0);  // every template is flatter than its equal-volume sphere
+    sum += shortest / c.equivalent_diameter_m();
+  }
+  CHECK(sum / 6 == Approx(recoat::firmware::WindowSettings{}.silica_sphere_scale).margin(0.005));
 }
