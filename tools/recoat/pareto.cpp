@@ -75,9 +75,9 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
   with("window silica as equal-volume spheres (model version 3)", [](auto& s) { s.silica_sphere_scale = 1.0; });
   // The calibration's silica rolling friction is a fitted choice among candidates from 0.05, the
-  // engine's own (model version 3 fits 0.05: the shape stand-in adds nothing there); this point
-  // prices a strong stand-in instead.
-  with("window strong shape stand-in (silica mu_r 0.3)", [](auto&) {}, 0.3);
+  // engine's own, to 0.5; their residuals are flat within noise (model version 3 fitted 0.05,
+  // version 4 fits 0.4). This point prices the engine's own, no rolling stand-in at all.
+  with("window no rolling stand-in (silica mu_r 0.05, the engine's own)", [](auto&) {}, 0.05);
   return v;
 }
 
