@@ -54,4 +54,11 @@ err=$("$recoat" predict --window widht_mm=1 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] || { echo "unknown window key: exit $rc, expected 2"; exit 1; }
 grep -q "unknown key 'widht_mm' (width_mm, feed_height_mm" <<<"$err" || { echo "unknown window key: message was: $err"; exit 1; }
+# A setting the core refuses exits 2 naming it, even with the shipped calibration (made for
+# other settings): the setting is the problem, not the missing calibration.
+set +e
+err=$("$recoat" predict --window silica_sphere_scale=0.3 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "silica_sphere_scale 0.3: exit $rc, expected 2"; exit 1; }
+grep -q "silica_sphere_scale = 0.300000 is outside 0.5-1.5" <<<"$err" || { echo "silica_sphere_scale 0.3: message was: $err"; exit 1; }
 echo "ok"
