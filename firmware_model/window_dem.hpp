@@ -106,9 +106,9 @@ struct WindowSettings {
   // version 4): the height of the engine's clumps lying on their broad face, their extent along
   // the shortest principal axis averaged over the default scene's six templates (0.875-0.986;
   // tests/sim/factory/test_clump_templates.cpp checks it). Under a blade gap of 1.5-2.3 grain
-  // diameters that height, not the volume, decides what passes: the engine's layer gets denser
-  // with more silica at 160-200 mm/s, the equal-volume sphere's did not (docs/accuracy.md,
-  // "Model version 4").
+  // diameters that height, more than the volume, should decide what passes (our reading; the
+  // evidence: the engine's layer gets denser with more silica at 160-200 mm/s, the
+  // equal-volume sphere's did not; docs/accuracy.md, "Model version 4").
   double silica_sphere_scale = 0.92;
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
