@@ -584,6 +584,8 @@ void WindowDem::retire(bool measuring) noexcept {
       if (measuring && !ahead_lost && y_[i] >= measure_y0_) {
         const int b = int((y_[i] - measure_y0_) / bin_m);
         if (b < bins_in_segment_) {
+          // A silica stand-in counts its clump's volume: its sphere's slab volume / k^3 (for a
+          // grain cut by the slab's faces, an approximation of the clump's own slab volume).
           bin_volume_m3_[std::size_t(bin_base_ + b)] +=
               sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0) * volume_factor_[material_[i]];
           // The next layer's substrate: what reaches into this layer's slab or lies within a
