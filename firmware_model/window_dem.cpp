@@ -175,6 +175,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   // modulus (PHYSICS.md §3; the same rule as the full engine).
   // A silica stand-in of scale k has radius x k and the clump's mass, so its density is / k^3.
   const double r_min = 0.5e-3 * sand.min_diameter_mm * s.particle_scale, k = s.silica_sphere_scale;
+  volume_factor_[kSilica] = 1 / (k * k * k);
   const double E_soft = sand.youngs_modulus_Pa * s.stiffness_factor;
   dt_ = s.step_fraction *
         std::min(contact::rayleigh_time(r_min, sand.ceramsite_density_kg_m3, E_soft, sand.poisson_ratio),
@@ -691,8 +692,6 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   lost_ahead_ = 0;
   rolling_[kCeramsite] = sand_.ceramsite_rolling_friction;
   rolling_[kSilica] = silica_rolling_friction;
-  volume_factor_[kCeramsite] = 1;
-  volume_factor_[kSilica] = 1 / (settings_.silica_sphere_scale * settings_.silica_sphere_scale * settings_.silica_sphere_scale);
   thickness_m_ = c.thickness_mm * 1e-3;
   // Mass fraction to number fraction, both sands having the same size distribution.
   {

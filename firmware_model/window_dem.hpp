@@ -271,7 +271,7 @@ class WindowDem {
   std::uint64_t step_ = 0;  // steps of this run (slot stamps)
   double time_s_ = 0, cruise_y_ = 0, silica_number_fraction_ = 0;
   double rolling_[2] = {0, 0};
-  double volume_factor_[2] = {1, 1};  // a material's counted volume / its sphere's (silica_sphere_scale)
+  double volume_factor_[2] = {1, 1};  // counted volume / sphere's: silica 1 / silica_sphere_scale^3 (constructor)
   int lost_ahead_ = 0;
   bool overflow_ = false, diverged_ = false;
 };

@@ -381,7 +381,6 @@ int run_calibrate(const CalibrateOptions& opt) {
   if (!opt.doe_dir.empty() && !opt.points_file.empty()) throw BadInput("--doe and --points: give one source of points");
   // Read (and checked by the core) before the design runs: a typo must not cost hours of engine runs.
   const firmware::WindowSettings settings = window_settings(opt.window);
-  { const firmware::WindowDem check(firmware::SandAndMachine{}, settings); }
   std::string doe_dir = !opt.points_file.empty() ? opt.points_file : opt.doe_dir;
   if (doe_dir.empty()) {
     doe_dir = opt.out_dir + (opt.quick ? "/doe_quick" : "/doe");

@@ -69,9 +69,6 @@ void add_predict_command(CLI::App& app) {
         p = full.predict(c, opt->deadline_s);
         j["calibration"] = nullptr;
       } else {
-        // Settings the core refuses are the problem to report (exit 2), before "no calibration
-        // was made for them" (the core checks them at construction).
-        { const firmware::WindowDem check(firmware::SandAndMachine{}, settings); }
         firmware::Calibration cal;
         if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
         firmware::RealtimePredictor rt(settings, cal, {}, opt->window_runs);

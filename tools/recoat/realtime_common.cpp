@@ -88,6 +88,10 @@ firmware::WindowSettings window_settings(const std::vector<std::string>& assignm
       throw std::invalid_argument("--window " + a + ": unknown key '" + key + "' (" + names + "capacity, seed)");
     }
   }
+  // The core's own checks (they live in its constructor; allocating one window is cheap next to
+  // any run): settings it refuses are the problem to report, before a calibration is looked up
+  // for them or a design is run with them.
+  { const firmware::WindowDem check(firmware::SandAndMachine{}, s); }
   return s;
 }
 

@@ -39,8 +39,9 @@ firmware::LayerCommands layer_commands(const CommandOptions& o);
 // reason (sim/calibration/calibration_file.hpp) when it is missing, of another version or made
 // for other settings.
 // WindowSettings from "KEY=VALUE" texts (`--window width_mm=1.2`): the defaults with those
-// fields changed. Throws std::invalid_argument naming an unknown key or a value that is not a
-// number. A calibration is tied to its settings (by hash), so changed settings need their own.
+// fields changed. Throws std::invalid_argument naming an unknown key, a value that is not a
+// number, or settings the window DEM refuses (its constructor's message). A calibration is tied
+// to its settings (by hash), so changed settings need their own.
 firmware::WindowSettings window_settings(const std::vector<std::string>& assignments);
 
 firmware::Calibration load_calibration(const std::string& path, const firmware::WindowSettings& settings);
