@@ -29,7 +29,10 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //  4: a silica sphere is the height of the clump it stands for lying flat (silica_sphere_scale
 //     0.92 of the equal-volume diameter), with the clump's mass and counted volume; 3 used the
 //     equal-volume sphere.
-inline constexpr int kRealtimeModelVersion = 4;
+//  5: the pile and feed are dropped in the last segment's run-on (drop_pile_after_mm 0.3) and
+//     the measured stretch is 4.5 mm (was 3): the same raw porosity per mm, a third less noise
+//     variance at the same cost.
+inline constexpr int kRealtimeModelVersion = 5;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -68,6 +69,7 @@ inline double nearest_image(double dx, double W) {
 constexpr double kMaxCommandSpeed_mm_s = 1000;
 
 enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
+constexpr double kNoPileDrop = std::numeric_limits<double>::infinity();
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
 
@@ -110,6 +112,8 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
                                 " is outside 0.5-1.5 (a clump's extents lie within 0.8-1.4 of its equal-volume diameter)");
   if (!(s.warmup_mm >= 0)) throw std::invalid_argument("window settings: warmup_mm must be >= 0");
   if (!(s.prefeed_s >= 0)) throw std::invalid_argument("window settings: prefeed_s must be >= 0");
+  if (!std::isfinite(s.drop_pile_after_mm))
+    throw std::invalid_argument("window settings: drop_pile_after_mm must be a number (negative: never)");
   if (s.step_fraction > 0.5)
     throw std::invalid_argument("window settings: step_fraction = " + std::to_string(s.step_fraction) +
                                 " is above 0.5 of the Rayleigh time (unstable)");
@@ -580,6 +584,10 @@ void WindowDem::retire(bool measuring) noexcept {
   int kept = 0;
   for (int i = 0; i < count_; ++i) {
     const bool ahead_lost = y_[i] > grid_y0_ + (cells_y_ - 1) * cell_m_;
+    if (state_[i] == kMobile && y_[i] > pile_drop_y_ && !ahead_lost) {
+      remap_[i] = -1;  // the pile after the last bin (drop_pile_after_mm): not measured
+      continue;
+    }
     if (y_[i] < drop_y || ahead_lost) {
       if (ahead_lost) ++lost_ahead_;
       if (measuring && !ahead_lost && y_[i] >= measure_y0_) {
@@ -670,8 +678,15 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
   for (int s = 0; s < c.segment_count; ++s) {
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
     const double active_mm = 1e3 * active_stretch_m(v);
-    particle_seconds +=
-        grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + active_mm + settings_.frozen_behind_mm) / v;
+    const double run_on_mm = active_mm + settings_.frozen_behind_mm;
+    // The last segment's pile is dropped drop_pile_after_mm into the run-on; the sand behind the
+    // blade (the active stretch) is what is left to step.
+    const double with_pile_mm = s == c.segment_count - 1 && settings_.drop_pile_after_mm >= 0
+                                    ? std::min(run_on_mm, settings_.drop_pile_after_mm)
+                                    : run_on_mm;
+    const double behind_grains = 0.5 * settings_.width_mm * active_mm * h / grain_mm3;
+    particle_seconds += grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + with_pile_mm) / v +
+                        behind_grains * (run_on_mm - with_pile_mm) / v;
   }
   return particle_seconds / dt_;
 }
@@ -728,6 +743,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   place_substrate(ahead_m_);
   time_s_ = 0;
   feed_trials_owed_ = 0;
+  pile_drop_y_ = kNoPileDrop;
   list_valid_ = false;
   built_at_ = 0;
   std::uint64_t steps = 0;
@@ -748,7 +764,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       retire(measuring);
       place_substrate(rc.y_front + ahead_m_);
       build_grid(rc.y_front);
-      feed(rc.y_front, rc.vy);
+      if (pile_drop_y_ == kNoPileDrop) feed(rc.y_front, rc.vy);
       find_pairs();
       list_valid_ = true;
       built_at_ = steps;
@@ -801,8 +817,14 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     bins_in_segment_ = bins_per_segment;
     record_deposit_ = (s == c.segment_count - 1);
     const double measure_end_y = measure_y0_ + bins_per_segment * bin_m;
+    const bool drop_pile = record_deposit_ && settings_.drop_pile_after_mm >= 0;
+    const double pile_drop_at_y = measure_end_y + settings_.drop_pile_after_mm * 1e-3;
     while (drop_line_y() < measure_end_y && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
+      if (drop_pile && pile_drop_y_ == kNoPileDrop && cruise_y_ - sand_.blade_thickness_mm * 1e-3 >= pile_drop_at_y) {
+        pile_drop_y_ = cruise_y_ - sand_.blade_thickness_mm * 1e-3;  // the back face, now
+        list_valid_ = false;                                        // retire() drops the pile next step
+      }
       one_step(v, f, a, true);
     }
     retire(true);

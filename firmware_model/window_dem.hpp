@@ -34,6 +34,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace recoat::firmware {
@@ -85,12 +86,12 @@ struct WindowSettings {
   double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
   // Travel per segment that is measured. One run's scatter is counting noise (its variance
   // goes as 1 / the stretch: raw sd 2.34 / 1.92 / 1.69 pp at 2 / 3 / 4 mm with E x 0.03, over
-  // the design at 24 seeds a point), so a longer stretch buys accuracy with time. 3 mm since
-  // 2026-12-18 (was 2): with the softer contacts below it costs about what 2 mm did (bench p50
-  // 0.45-0.49 s and p99 0.79-0.88 s against 0.49-0.52 and 0.73-0.78, interleaved; demo replay
-  // 12.0x and 11.7x the recorded pace); 4 mm is 15-20 % dearer on the bench's layers and
-  // replays at 9x, under the bridge's 10x (docs/accuracy.md, "Softer and longer").
-  double measure_mm = 3.0;
+  // the design at 24 seeds a point), so a longer stretch buys accuracy with time. 4.5 mm since
+  // model version 5 (3 mm from 2026-12-18, 2 before): dropping the pile in the run-on
+  // (drop_pile_after_mm) made a layer 31 % cheaper, and 4.5 mm with it costs what 3 mm did
+  // without (run time 0.99 of version 4's over the design, 8 seeds; 4 mm 0.90, 5 mm 1.11;
+  // docs/accuracy.md, "Model version 5").
+  double measure_mm = 4.5;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
   // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 45 % fewer steps
   // (the step goes as E^-1/2), the mean overlap 0.4 % of the smaller diameter (0.2 % at 0.1),
@@ -111,6 +112,15 @@ struct WindowSettings {
   // equal-volume sphere's did not; docs/accuracy.md, "Model version 4").
   double silica_sphere_scale = 0.92;
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile
+  // The run-on after the layer's last measured bin: the drop line must still cross the active and
+  // frozen stretches (31-41 % of the travel at 120-200 mm/s), but once the blade's back face is
+  // this far past the last bin, the pile, the feed column and the gap ahead of it can no longer
+  // touch a measured grain (two mean diameters of laid sand lie in between), so they are dropped
+  // and the feed stops: the run-on simulates only the sand settling behind the blade. Raw
+  // porosity +0.02 pp (sd 0.03) against keeping them, over the design at 12 seeds, paired; 31 %
+  // less time (model version 5). Negative: kept to the end (version 4). Only the last
+  // segment's: an earlier one's pile feeds the next segment.
+  double drop_pile_after_mm = 0.3;
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
@@ -124,7 +134,7 @@ struct WindowSettingField {
   const char* name;
   double WindowSettings::*member;
 };
-inline constexpr std::array<WindowSettingField, 13> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 14> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -138,6 +148,7 @@ inline constexpr std::array<WindowSettingField, 13> kWindowSettingFields = {{
     {"particle_scale", &WindowSettings::particle_scale},
     {"prefeed_s", &WindowSettings::prefeed_s},
     {"silica_sphere_scale", &WindowSettings::silica_sphere_scale},
+    {"drop_pile_after_mm", &WindowSettings::drop_pile_after_mm},
 }};
 
 // What one run of the window measured.
@@ -265,6 +276,9 @@ class WindowDem {
   // Measuring.
   std::vector<double> bin_volume_m3_;
   double measure_y0_ = 0, thickness_m_ = 0;
+  // Mobile grains ahead of this line are dropped unmeasured and the feed is off (the run-on of
+  // the layer's last segment, drop_pile_after_mm); +infinity until then.
+  double pile_drop_y_ = std::numeric_limits<double>::infinity();
   int bin_base_ = 0, bins_in_segment_ = 0;
   // Run state.
   std::uint64_t random_key_ = 0, random_counter_ = 0;

@@ -154,6 +154,37 @@ TEST_CASE("The window measures the deposit its pass lays, however far back grain
   CHECK(r0.porosity < 0.95);
 }
 
+TEST_CASE("Dropping the pile in the last run-on leaves what was measured and costs less", "[window_dem]") {
+  // drop_pile_after_mm (model version 5): once the blade's back face is 0.3 mm past the last bin,
+  // the sand ahead of it can no longer touch a measured grain, so dropping it may change the
+  // measured porosity only through the few grains at the stretch's end. Tolerance 0.5 pp: over
+  // the design at 12 seeds the paired change was 0.02 +- 0.03 pp (largest 0.08) with 9 bins; it
+  // is a quarter of one run's own scatter (2 pp), so a pile still reaching the bins would show.
+  WindowSettings keep = quick_settings();
+  keep.drop_pile_after_mm = -1;
+  const WindowSettings drop = quick_settings();
+  REQUIRE(keep.hash() != drop.hash());
+  LayerCommands c = commands(160);
+  WindowDem a(SandAndMachine{}, keep), b(SandAndMachine{}, drop);
+  const WindowResult ra = run(a, c), rb = run(b, c);
+  REQUIRE(ra.error == PredictError::none);
+  REQUIRE(rb.error == PredictError::none);
+  REQUIRE(ra.bins == rb.bins);
+  CHECK(std::abs(ra.porosity - rb.porosity) < 0.005);
+  CHECK(rb.steps == ra.steps);  // the run-on is as long; only fewer grains step in it
+  CHECK(rb.particle_steps < 0.85 * ra.particle_steps);
+  // Only the last segment's pile is dropped: the first of two, measured before the second
+  // began, is the same bits with and without.
+  c.segment_count = 2;
+  c.segments[0].length_mm = 90;
+  c.segments[1] = {90.0, 200.0, 100.0, 0.05};
+  const WindowResult ta = run(a, c), tb = run(b, c);
+  REQUIRE(ta.segment_bins[0] == 2);
+  REQUIRE(tb.segment_bins[0] == 2);
+  CHECK(std::memcmp(&ta.segment_porosity[0], &tb.segment_porosity[0], sizeof(double)) == 0);
+  CHECK(std::abs(ta.segment_porosity[1] - tb.segment_porosity[1]) < 0.005);
+}
+
 TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
   WindowDem w(SandAndMachine{}, quick_settings());
   struct Case {

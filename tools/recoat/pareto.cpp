@@ -68,9 +68,10 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window softer (E x 0.01)", [](auto& s) { s.stiffness_factor = 0.01; });
   with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
-  with("window short (2 mm measured, the default until 2026-12-18)", [](auto& s) { s.measure_mm = 2.0; });
-  with("window long (4 mm measured)", [](auto& s) { s.measure_mm = 4.0; });
+  with("window short (3 mm measured, the default of model version 4)", [](auto& s) { s.measure_mm = 3.0; });
   with("window longer (6 mm measured)", [](auto& s) { s.measure_mm = 6.0; });
+  with("window longest (9 mm measured)", [](auto& s) { s.measure_mm = 9.0; });
+  with("window pile kept to the end (model version 4's run-on)", [](auto& s) { s.drop_pile_after_mm = -1; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
   with("window silica as equal-volume spheres (model version 3)", [](auto& s) { s.silica_sphere_scale = 1.0; });
