@@ -102,6 +102,7 @@ struct Prediction {
   std::array<double, kProfileCells> profile{};  // porosity per cell along the pass
   Fidelity fidelity = Fidelity::none;
   int window_runs = 0;      // window DEM runs (seeds) averaged into the answer; 0 if not the window
+  int window_runs_from_earlier_layers = 0;  // of those, runs of earlier layers with the same commands
   double compute_s = 0;     // wall time the prediction took
   bool deadline_met = false;
   PredictError error = PredictError::none;

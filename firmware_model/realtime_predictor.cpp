@@ -38,9 +38,22 @@ void fill_profile(const LayerCommands& c, const std::array<double, kMaxSegments>
 
 }  // namespace
 
+bool same_commands_but_layer(const LayerCommands& a, const LayerCommands& b) {
+  if (a.thickness_mm != b.thickness_mm || a.silica_mass_fraction != b.silica_mass_fraction ||
+      a.substrate != b.substrate || a.segment_count != b.segment_count)
+    return false;
+  for (int s = 0; s < a.segment_count; ++s) {
+    const CommandSegment &x = a.segments[std::size_t(s)], &y = b.segments[std::size_t(s)];
+    if (x.length_mm != y.length_mm || x.speed_mm_s != y.speed_mm_s || x.frequency_Hz != y.frequency_Hz ||
+        x.amplitude_mm != y.amplitude_mm)
+      return false;
+  }
+  return true;
+}
+
 RealtimePredictor::RealtimePredictor(const WindowSettings& settings, const Calibration& calibration,
-                                     const SandAndMachine& sand, int window_runs)
-    : calibration_(calibration), window_(sand, settings) {
+                                     const SandAndMachine& sand, int window_runs, bool pool_earlier_layers)
+    : calibration_(calibration), window_(sand, settings), pool_earlier_layers_(pool_earlier_layers) {
   if (window_runs < 1 || window_runs > kMaxWindowRuns)
     throw std::invalid_argument("window_runs = " + std::to_string(window_runs) + " is outside 1 .. " +
                                 std::to_string(kMaxWindowRuns));
@@ -152,13 +165,25 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   // A window that sat this layer out, or whose run did not count, goes on from the first one's
   // layer.
   for (int k = runs; k < window_runs(); ++k) extra_windows_[std::size_t(k - 1)].adopt_deposit(window_);
+  // The runs averaged: this layer's, then (pooling) earlier like layers', newest first. A run
+  // stopped at the deadline is neither pooled nor kept.
+  std::array<const WindowResult*, kMaxWindowRuns> use{};
+  int used_runs = 0;
+  for (int k = 0; k < runs; ++k) use[std::size_t(used_runs++)] = &done[std::size_t(k)];
+  const int own_runs = runs;
+  if (pool_earlier_layers_ && !r.stopped_at_deadline)
+    for (int k = 1; k <= earlier_count_ && used_runs < kMaxWindowRuns; ++k) {
+      const EarlierRun& e = earlier_[std::size_t((earlier_next_ - k + 2 * int(earlier_.size())) % int(earlier_.size()))];
+      if (same_commands_but_layer(e.commands, c)) use[std::size_t(used_runs++)] = &e.result;
+    }
   // The map is for exactly this many runs; with none for them, the most runs that have one.
-  runs = calibration_.usable_runs(runs);
+  runs = calibration_.usable_runs(used_runs);
+  const int pooled_runs = std::max(0, runs - own_runs);
   double raw_sum = 0, se2_sum = 0;
   std::array<double, kMaxSegments> seg_sum{};
   std::array<int, kMaxSegments> seg_runs{};
   for (int k = 0; k < runs; ++k) {
-    const WindowResult& w = done[std::size_t(k)];
+    const WindowResult& w = *use[std::size_t(k)];
     raw_sum += w.porosity;
     se2_sum += w.porosity_se * w.porosity_se;
     for (int s = 0; s < c.segment_count; ++s)
@@ -178,10 +203,23 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   fill_profile(c, seg, p);
   p.fidelity = Fidelity::window_dem;
   p.window_runs = runs;
+  p.window_runs_from_earlier_layers = pooled_runs;
+  // Keep this layer's whole runs for the layers after it (after the mean: not pooled with itself).
+  if (pool_earlier_layers_ && !r.stopped_at_deadline)
+    for (int k = 0; k < own_runs; ++k) {
+      EarlierRun& e = earlier_[std::size_t(earlier_next_)];
+      e.commands = c;
+      e.result = done[std::size_t(k)];
+      earlier_next_ = (earlier_next_ + 1) % int(earlier_.size());
+      earlier_count_ = std::min(earlier_count_ + 1, int(earlier_.size()));
+    }
   if (r.stopped_at_deadline)
     std::snprintf(p.message.data(), p.message.size(), "stopped at the deadline: %d bins measured", r.bins);
   else if (!calibration_.valid)
     set_message(p, "uncalibrated: raw window porosity");
+  else if (pooled_runs > 0)
+    std::snprintf(p.message.data(), p.message.size(), "mean of %d window runs: %d this layer's, %d of earlier like layers",
+                  runs, runs - pooled_runs, pooled_runs);
   else if (runs < window_runs())
     std::snprintf(p.message.data(), p.message.size(), "%d of %d window runs averaged (deadline or calibration)",
                   runs, window_runs());

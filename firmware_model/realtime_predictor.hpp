@@ -8,6 +8,12 @@
 //    the calibration has a map for), mapped by the calibration's map for K-run means. Each seed
 //    is its own window with its own previous layer; one that sits a layer out takes the first
 //    one's deposit.
+//    With `pool_earlier_layers` the mean also takes the window runs of this job's latest layers
+//    whose commands were exactly these (up to kMaxWindowRuns runs in all, newest first): a
+//    printed layer's porosity over a 1.8 m pass is its commands' steady state, the window's
+//    scatter is its own sampling noise, so the runs of a stretch of like layers are samples of
+//    one answer (docs/accuracy.md, "Pooling like layers"). The first layer after a change of
+//    commands has only its own runs.
 // Before it starts, the ladder estimates the window's cost from the particle-steps it needs and
 // the rate measured on earlier calls (and at construction); if that does not fit in the
 // deadline it answers from the fitted tier and says why. The window itself stops at the
@@ -21,6 +27,7 @@
 #include "firmware_model/calibration.hpp"
 #include "firmware_model/window_dem.hpp"
 
+#include <array>
 #include <vector>
 
 namespace recoat::firmware {
@@ -32,12 +39,13 @@ class RealtimePredictor final : public Predictor {
   // caller's to refuse (sim/calibration/calibration_file.hpp does, at load).
   // `window_runs` (1 .. kMaxWindowRuns) windows are reserved here, one per seed.
   RealtimePredictor(const WindowSettings& settings, const Calibration& calibration,
-                    const SandAndMachine& sand = {}, int window_runs = 1);
+                    const SandAndMachine& sand = {}, int window_runs = 1, bool pool_earlier_layers = false);
 
   Prediction predict(const LayerCommands& commands, double deadline_s) override;
   void reset_job() override {
     window_.reset_job();
     for (WindowDem& w : extra_windows_) w.reset_job();
+    earlier_count_ = 0;
   }
   int window_runs() const { return 1 + int(extra_windows_.size()); }
   const char* name() const override { return "realtime"; }
@@ -58,6 +66,19 @@ class RealtimePredictor final : public Predictor {
   WindowDem window_;                     // seed: the one-run answer
   std::vector<WindowDem> extra_windows_;  // seeds + 1 .. + window_runs - 1
   double seconds_per_particle_step_ = 2e-7;
+  // This job's latest whole window runs, for pooling like layers: a ring, newest at
+  // earlier_next_ - 1. Fixed size, copied by value (no allocation).
+  struct EarlierRun {
+    LayerCommands commands;
+    WindowResult result;
+  };
+  bool pool_earlier_layers_ = false;
+  std::array<EarlierRun, kMaxWindowRuns - 1> earlier_{};
+  int earlier_count_ = 0, earlier_next_ = 0;
 };
+
+// Whether two layers' commands are the same but for the layer number (exactly: the controller
+// sends its recipe's numbers, and a layer that differs at all is not pooled).
+bool same_commands_but_layer(const LayerCommands& a, const LayerCommands& b);
 
 }  // namespace recoat::firmware

@@ -46,22 +46,28 @@ TEST_CASE("Predictions allocate nothing on the heap", "[firmware][allocation]") 
   REQUIRE(p[3].error == PredictError::invalid_commands);
 }
 
-TEST_CASE("Averaging window runs allocates nothing on the heap either", "[firmware][allocation]") {
+TEST_CASE("Averaging window runs, and pooling like layers, allocates nothing on the heap either", "[firmware][allocation]") {
   WindowSettings s;
   s.measure_mm = 1.0;
   Calibration cal;
   cal.valid = true;
   cal.mean_maps[1] = {2, 0.0, 1.0, 0.0};
-  RealtimePredictor predictor(s, cal, {}, 2);  // two windows reserved here
+  cal.mean_maps[2] = {3, 0.0, 1.0, 0.0};
+  cal.mean_maps[3] = {4, 0.0, 1.0, 0.0};
+  RealtimePredictor predictor(s, cal, {}, 2, true);  // two windows and the pooling ring reserved here
   LayerCommands c;
-  Prediction p[2];
+  Prediction p[3];
   recoat::tools::start_counting_allocations();
   p[0] = predictor.predict(c, 60.0);  // two runs on the rough floor
   c.layer = 1;
   c.substrate = Substrate::previous_layer;
   p[1] = predictor.predict(c, 60.0);  // two runs, each on its own previous deposit
+  c.layer = 2;
+  p[2] = predictor.predict(c, 60.0);  // two runs, pooled with the two of the like layer before
   const long allocations = recoat::tools::stop_counting_allocations();
   REQUIRE(allocations == 0);
   REQUIRE(p[0].window_runs == 2);
   REQUIRE(p[1].window_runs == 2);
+  REQUIRE(p[2].window_runs == 4);
+  REQUIRE(p[2].window_runs_from_earlier_layers == 2);
 }

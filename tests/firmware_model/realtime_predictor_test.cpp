@@ -123,3 +123,56 @@ TEST_CASE("window_runs outside 1 .. kMaxWindowRuns is refused at construction", 
   REQUIRE_THROWS_WITH(RealtimePredictor(quick_settings(), simple_calibration(), {}, kMaxWindowRuns + 1),
                       Catch::Contains("window_runs"));
 }
+
+TEST_CASE("Pooling like layers: the answer is the mean of this layer's run and the earlier like layers'", "[realtime]") {
+  // Three layers of the same commands, then one of other commands, then the first again. With
+  // pooling the third layer's answer is the mapped mean of the three runs (the same bits as the
+  // three layers' raw porosities averaged newest first), the changed layer has only its own run,
+  // and the last pools the three earlier like layers, not the changed one.
+  Calibration cal = calibration_with_mean_maps();
+  cal.mean_maps[3] = {4, 0.03, 1.0, 0.002};
+  RealtimePredictor pooled(quick_settings(), cal, {}, 1, true);
+  WindowDem alone(SandAndMachine{}, quick_settings());  // the same window, run by hand
+  LayerCommands c;
+  c.substrate = Substrate::previous_layer;
+  LayerCommands other = c;
+  other.segments[0].speed_mm_s = 200;
+  const auto forever = std::chrono::steady_clock::time_point::max();
+  std::array<double, 5> raw{};
+  std::array<Prediction, 5> answer{};
+  for (int k = 0; k < 5; ++k) {
+    LayerCommands layer = k == 3 ? other : c;
+    layer.layer = std::uint32_t(k);
+    answer[std::size_t(k)] = pooled.predict(layer, 60.0);
+    raw[std::size_t(k)] = alone.run(layer, cal.silica_rolling_friction, forever).porosity;
+    REQUIRE(answer[std::size_t(k)].fidelity == Fidelity::window_dem);
+  }
+  CHECK(answer[0].window_runs == 1);
+  CHECK(answer[0].window_runs_from_earlier_layers == 0);
+  CHECK(answer[0].porosity == cal.map_window(raw[0]));
+  CHECK(answer[2].window_runs == 3);
+  CHECK(answer[2].window_runs_from_earlier_layers == 2);
+  CHECK(answer[2].porosity == cal.map_window_mean((raw[2] + raw[1] + raw[0]) / 3, 3));
+  CHECK_THAT(std::string(answer[2].message.data()), Catch::Contains("2 of earlier like layers"));
+  CHECK(answer[3].window_runs == 1);  // other commands: nothing to pool
+  CHECK(answer[3].porosity == cal.map_window(raw[3]));
+  CHECK(answer[4].window_runs == 4);
+  CHECK(answer[4].porosity == cal.map_window_mean((raw[4] + raw[2] + raw[1] + raw[0]) / 4, 4));
+  // A new job forgets the earlier layers.
+  pooled.reset_job();
+  CHECK(pooled.predict(c, 60.0).window_runs == 1);
+}
+
+TEST_CASE("Without pooling each layer answers from its own runs", "[realtime]") {
+  RealtimePredictor p(quick_settings(), calibration_with_mean_maps());
+  LayerCommands c;
+  c.substrate = Substrate::previous_layer;
+  for (int k = 0; k < 3; ++k) {
+    c.layer = std::uint32_t(k);
+    const Prediction r = p.predict(c, 60.0);
+    CHECK(r.window_runs == 1);
+    CHECK(r.window_runs_from_earlier_layers == 0);
+  }
+  CHECK_FALSE(same_commands_but_layer(c, [&] { LayerCommands d = c; d.thickness_mm += 1e-9; return d; }()));
+  CHECK(same_commands_but_layer(c, [&] { LayerCommands d = c; d.layer = 99; return d; }()));
+}

@@ -23,6 +23,9 @@ void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& defa
   cmd->add_option("--prediction-queue", o.prediction_queue, "layers that may wait for the model (default 32)");
   cmd->add_option("--window-runs", o.window_runs,
                   "window DEM runs (seeds) averaged per layer, as the deadline allows (default 1; up to 8)");
+  cmd->add_flag("--no-layer-pooling", o.no_layer_pooling,
+                "answer each layer from its own window runs only (default: with the runs of the job's latest layers "
+                "whose commands were the same, up to 8 runs in all)");
 }
 
 bridge::BridgeSettings bridge_settings(const BridgeOptions& o) {
@@ -43,7 +46,8 @@ std::unique_ptr<firmware::RealtimePredictor> bridge_predictor(const BridgeOption
   const firmware::WindowSettings settings;
   firmware::Calibration cal;
   if (!o.no_calibration) cal = load_calibration(o.calibration, settings);
-  return std::make_unique<firmware::RealtimePredictor>(settings, cal, firmware::SandAndMachine{}, o.window_runs);
+  return std::make_unique<firmware::RealtimePredictor>(settings, cal, firmware::SandAndMachine{}, o.window_runs,
+                                                       !o.no_layer_pooling);
 }
 
 std::function<void(const bridge::LayerRecord&)> committed_layer_printer(bool enabled, std::string prefix) {

@@ -22,6 +22,7 @@ struct BridgeOptions {
   double stale_after_s = 5.0;
   std::size_t prediction_queue = 32;
   int window_runs = 1;            // window DEM seeds averaged per layer (RealtimePredictor)
+  bool no_layer_pooling = false;  // do not pool the runs of earlier like layers (RealtimePredictor)
 };
 void add_bridge_options(CLI::App* cmd, BridgeOptions& o, const std::string& default_db);
 
