@@ -53,8 +53,12 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   for (int k = 0; k < kFitTerms; ++k) cal.fitted_coefficients[k] = c(k);
   cal.fitted_residual_sd = residual_sd(y - A * c, kFitTerms);
 
-  // The window: for each candidate shape stand-in, raw porosities at every point and seed, then
-  // the linear map that brings single runs closest to the engine.
+  // The window: for each candidate shape stand-in, raw porosities at every point and seed. The
+  // candidate kept is the one whose seed means a linear map brings closest to the engine: the
+  // stand-in is there to get the responses right, and one run's scatter is counting noise that no
+  // rolling friction removes (until model version 5 the choice was on single runs, whose
+  // residual is mostly that noise: 1.94-2.06 pp over the candidates, within its own noise).
+  // The kept candidate's single-run map is then fitted for one-run answers.
   std::vector<WindowDem> windows;
   windows.reserve(std::size_t(window_seeds));
   for (int k = 0; k < window_seeds; ++k) windows.emplace_back(sand, window_seed_settings(settings, k));
@@ -83,12 +87,18 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
     B.col(1) = raw;
     const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y_runs);
     const double sd = residual_sd(y_runs - B * ab, 2);
+    Eigen::MatrixXd M(n, 2);
+    M.col(0).setOnes();
+    for (int i = 0; i < n; ++i) M(i, 1) = raw.segment(i * window_seeds, window_seeds).mean();
+    const Eigen::VectorXd mean_ab = M.colPivHouseholderQr().solve(y);
+    const double mean_sd = residual_sd(y - M * mean_ab, 2);
     if (report) {
       report->rolling_candidates.push_back(mu_r);
       report->residual_sd.push_back(sd);
+      report->seed_mean_residual_sd.push_back(mean_sd);
     }
-    if (sd < best) {
-      best = sd;
+    if (mean_sd < best) {
+      best = mean_sd;
       best_raw = raw;
       cal.silica_rolling_friction = mu_r;
       cal.window_offset = ab(0);

@@ -21,7 +21,9 @@ struct CalibrationPoint {
 
 struct CalibrationFitReport {
   // Per candidate silica rolling friction: the residual sd of the window map it gave.
-  std::vector<double> rolling_candidates, residual_sd;
+  // Per candidate: one run's residual sd under its single-run map, and the residual sd of its
+  // seed means under their own map (the choice).
+  std::vector<double> rolling_candidates, residual_sd, seed_mean_residual_sd;
   // Per point, at the chosen rolling friction: each window seed's raw porosity, their mean, the
   // mean mapped, and the fitted tier.
   std::vector<std::vector<double>> window_raw_runs;
@@ -36,9 +38,11 @@ WindowSettings window_seed_settings(const WindowSettings& settings, int k);
 // Fits the fast tier (linear least squares on fit_basis) and the window map: for each candidate
 // silica rolling friction runs the window at every point with `window_seeds` seeds, fits
 // offset + scale by least squares over every (point, seed) run against the point's engine
-// porosity, and keeps the candidate with the smallest residual. A real-time answer is one run
-// of one seed, so this is the map that is best for one run, and its residual sd is one run's
-// error; more seeds only make the fit itself less noisy. With window_seeds >= 2K it also fits
+// porosity, and keeps the candidate whose seed means a map brings closest to the engine (the
+// stand-in's systematic error; model version 5, before it the single runs' residual). A
+// real-time answer is one run of one seed, so the single-run map is the one that is best for
+// one run, and its residual sd is one run's error; more seeds only make the fit itself less
+// noisy. With window_seeds >= 2K it also fits
 // the map for the mean of K runs (Calibration::mean_maps, K up to kMaxWindowRuns). Throws std::invalid_argument for fewer
 // points than fit terms or fewer than one seed, or a window error (the point is named).
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,

@@ -464,7 +464,10 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["rolling_candidates"] = json::array();
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
     j["rolling_candidates"].push_back({{"silica_rolling_friction", report.rolling_candidates[i]},
-                                       {"window_residual_sd", i < report.residual_sd.size() ? json(report.residual_sd[i]) : json(nullptr)}});
+                                       {"window_residual_sd", i < report.residual_sd.size() ? json(report.residual_sd[i]) : json(nullptr)},
+                                       {"seed_mean_residual_sd", i < report.seed_mean_residual_sd.size()
+                                                                     ? finite_or_null(report.seed_mean_residual_sd[i])
+                                                                     : json(nullptr)}});
   j["window_seeds"] = window_seeds;
   j["grid_rms_error_pp"] = rms_json(fit_rows);
   j["validation_rms_error_pp"] = rms_json(validation_rows);
@@ -488,7 +491,9 @@ int run_calibrate(const CalibrateOptions& opt) {
   print_rows("held-out validation points (not fitted on)", validation_rows);
   std::printf("\nsilica rolling friction %.3f (candidates:", cal.silica_rolling_friction);
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
-    std::printf(" %.3g -> sd %.4f", report.rolling_candidates[i], i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
+    std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f", report.rolling_candidates[i],
+                i < report.seed_mean_residual_sd.size() ? report.seed_mean_residual_sd[i] : NAN,
+                i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
   std::printf(")\nwindow map: full = %.4f + %.4f x window, residual sd %.4f\n", cal.window_offset, cal.window_scale,
               cal.window_residual_sd);
   std::printf("rms error, pp (one window run / the window's mean over %d seeds / fitted tier): "
