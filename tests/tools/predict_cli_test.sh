@@ -61,4 +61,24 @@ err=$("$recoat" predict --window silica_sphere_scale=0.3 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] || { echo "silica_sphere_scale 0.3: exit $rc, expected 2"; exit 1; }
 grep -q "silica_sphere_scale = 0.300000 is outside 0.5-1.5" <<<"$err" || { echo "silica_sphere_scale 0.3: message was: $err"; exit 1; }
+# --layers: a job of like layers, pooled as the bridge pools them: layer 2 averages its own run
+# and layer 1's (layer 0, on the rough floor, is not like them; the shipped calibration has the
+# map for a 2-run mean), and nothing is pooled with --no-layer-pooling. Only the real-time model
+# lays a job.
+job=$("$recoat" predict --layers 3 --json)
+python3 - "$job" <<'PY'
+import json, sys
+d = json.loads(sys.argv[1])
+runs = [(l["layer"], l["window_runs"], l["window_runs_from_earlier_layers"]) for l in d["layers"]]
+assert runs == [(0, 1, 0), (1, 1, 0), (2, 2, 1)], runs  # layer 0 is on the floor: not like the others
+assert d["porosity"] == d["layers"][-1]["porosity"], d
+assert d["commands"]["substrate"] == "previous_layer", d["commands"]
+PY
+job=$("$recoat" predict --layers 3 --no-layer-pooling --json)
+grep -q '"window_runs_from_earlier_layers": 1' <<<"$job" && { echo "--no-layer-pooling pooled: $job"; exit 1; }
+set +e
+err=$("$recoat" predict --layers 2 --model full 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] || { echo "--layers with --model full: exit $rc, expected 2"; exit 1; }
+grep -q "only --model realtime lays a job" <<<"$err" || { echo "--layers --model full: message was: $err"; exit 1; }
 echo "ok"

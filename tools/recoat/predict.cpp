@@ -1,4 +1,5 @@
-// `recoat predict`: one layer's commands from the command line, one prediction (docs/cli.md).
+// `recoat predict`: one layer's commands from the command line, one prediction (docs/cli.md);
+// with --layers N, a job of N such layers, each on the one before.
 // The real-time predictor by default (the window DEM behind its fidelity ladder, with the
 // shipped calibration); `--model full` asks the full engine on the same inputs, so a single
 // point can be checked against `recoat run`; `--model fitted` the fast tier alone.
@@ -24,6 +25,8 @@ void add_predict_command(CLI::App& app) {
     double deadline_s = 1.0;
     int seeds = 1;
     int window_runs = 1;
+    int layers = 1;
+    bool no_layer_pooling = false;
     std::vector<std::string> window;
     bool json = false;
   };
@@ -38,6 +41,13 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--window-runs", opt->window_runs,
                   "--model realtime: window DEM runs (seeds) averaged, as the deadline allows (default 1; up to 8)")
       ->check(CLI::Range(1, firmware::kMaxWindowRuns));
+  cmd->add_option("--layers", opt->layers,
+                  "--model realtime: predict N layers of these commands in a row, the first on the rough floor and "
+                  "each next on the one before (as a job; default 1)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--no-layer-pooling", opt->no_layer_pooling,
+                "with --layers: answer each layer from its own window runs only (default: pooled with the earlier "
+                "like layers', as recoat bridge does)");
   cmd->add_option("--window", opt->window,
                   "a window DEM setting, KEY=VALUE (repeatable; e.g. width_mm=1.2, seed=2); the shipped "
                   "calibration is for the defaults, so use --no-calibration or a calibration made for these")
@@ -54,6 +64,8 @@ void add_predict_command(CLI::App& app) {
       if (opt->model != "realtime" && opt->model != "fitted" && opt->model != "full")
         throw std::invalid_argument("--model " + opt->model + ": expected realtime, fitted or full");
       if (!(opt->deadline_s > 0)) throw std::invalid_argument("--deadline must be > 0 s");
+      if (opt->layers > 1 && opt->model != "realtime")
+        throw std::invalid_argument("--layers " + std::to_string(opt->layers) + ": only --model realtime lays a job");
     } catch (const std::exception& e) {
       report_error("predict", e.what());
       set_exit_code(2);
@@ -71,8 +83,30 @@ void add_predict_command(CLI::App& app) {
       } else {
         firmware::Calibration cal;
         if (!opt->no_calibration) cal = load_calibration(opt->calibration, settings);
-        firmware::RealtimePredictor rt(settings, cal, {}, opt->window_runs);
-        if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
+        firmware::RealtimePredictor rt(settings, cal, {}, opt->window_runs, opt->layers > 1 && !opt->no_layer_pooling);
+        if (opt->layers > 1) {
+          // A job of like layers: each one's answer as the bridge would give it; the last one's
+          // is the answer printed at the top.
+          nlohmann::json layers = nlohmann::json::array();
+          for (int k = 0; k < opt->layers; ++k) {
+            firmware::LayerCommands ck = c;
+            ck.layer = std::uint32_t(k);
+            ck.substrate = k == 0 ? firmware::Substrate::rough_floor : firmware::Substrate::previous_layer;
+            p = rt.predict(ck, opt->deadline_s);
+            nlohmann::json l = prediction_json(p);
+            l.erase("porosity_profile");
+            l["layer"] = k;
+            layers.push_back(l);
+            if (!opt->json)
+              std::printf("layer %3d: porosity %.4f +- %.4f  %s  %d run(s), %d of earlier layers  %.3f s\n", k,
+                          p.porosity, p.porosity_sd, firmware::fidelity_name(p.fidelity), p.window_runs,
+                          p.window_runs_from_earlier_layers, p.compute_s);
+            if (p.fidelity == firmware::Fidelity::none) break;
+          }
+          c.layer = std::uint32_t(opt->layers - 1);
+          c.substrate = opt->layers > 1 ? firmware::Substrate::previous_layer : c.substrate;
+          j["layers"] = layers;
+        } else if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
           // The layer below is this predictor's own: lay it first with the same commands (the
           // fitted tier has no substrate, so it needs none).
           firmware::LayerCommands below = c;
@@ -83,7 +117,9 @@ void add_predict_command(CLI::App& app) {
                                      firmware::predict_error_name(laid.error) + " (" + laid.message.data() + ")");
           c.layer = 1;
         }
-        if (opt->model == "fitted") {
+        if (opt->layers > 1) {
+          // answered above
+        } else if (opt->model == "fitted") {
           p = rt.predict_fitted(c);
           p.deadline_met = p.compute_s <= opt->deadline_s;  // the fast tier on its own has no ladder to say so
         } else {
