@@ -7,7 +7,8 @@
 #  - a truncated log replays every whole event before the cut, says where it stopped, exit 2;
 #  - a file of garbage and a missing file are refused with exit 2;
 #  - a log that cannot be written does not stop the predictions (degraded, reported);
-#  - `recoat report` prints the job's table and writes its chart.
+#  - `recoat report` prints the job's table and writes its chart, and the log keeps each layer's
+#    window runs, pooled from like layers by default.
 # Usage: replay_cli_test.sh RECOAT DEMO_LOG
 set -euo pipefail
 recoat=$1
@@ -38,9 +39,20 @@ grep -q '"duplicate_layer": 2' <<<"$again" || fail "the last layer's PASS_START 
 report=$("$recoat" report "$work/demo.db" --chart "$work/chart.svg")
 grep -q "job demo-0001 .*: $layers layers" <<<"$report" || fail "report: $report"
 grep -q "<svg" "$work/chart.svg" || fail "report wrote no chart"
-# The log keeps how many window runs made each answer (schema version 3): 1 for every layer here.
+# The log keeps how many window runs made each answer (schema version 3). With layer pooling
+# (the default) a layer of the same commands as the ones before averages their runs with its
+# own: the demo job's long stretches of like layers reach the 8 the calibration has maps for.
 report_json=$("$recoat" report "$work/demo.db" --json)
-[ "$(count '"window_runs": 1' "$report_json")" = "$layers" ] || fail "report: not every layer has window_runs 1"
+python3 - "$out" "$report_json" <<'PY' || fail "report: window_runs not as replayed"
+import json, sys
+replayed, report = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+runs = [l["window_runs"] for l in replayed["layers"]]
+pooled = [l["window_runs_from_earlier_layers"] for l in replayed["layers"]]
+logged = [l["window_runs"] for l in report["layers"]]
+assert logged == runs, (logged, runs)
+assert max(runs) == 8 and min(runs) == 1, runs
+assert all(r - p == 1 for r, p in zip(runs, pooled)), (runs, pooled)  # one run of its own each
+PY
 
 size=$(stat -c %s "$demo")
 head -c $((size - 37)) "$demo" >"$work/truncated.lcmlog"
@@ -62,7 +74,7 @@ grep -q "garbage.lcmlog" "$work/garbage.err" || fail "garbage log: $(cat "$work/
 grep -q "no such file" "$work/missing.err" || fail "missing log: $(cat "$work/missing.err")"
 
 # /proc takes no new files: the log cannot be opened, the predictions go on.
-nolog=$("$recoat" replay "$demo" --db /proc/recoat_no_such_dir/x.db --deadline 0.001 --json 2>"$work/nolog.err")
+nolog=$("$recoat" replay "$demo" --db /proc/recoat_no_such_dir/x.db --deadline 0.001 --no-layer-pooling --json 2>"$work/nolog.err")
 grep -q "log not writable" "$work/nolog.err" || fail "unwritable log not reported: $(cat "$work/nolog.err")"
 [ "$(grep -c '"job_id"' <<<"$nolog")" = "$layers" ] || fail "unwritable log stopped the predictions"
 echo "replay: $layers layers at window_dem, resume, truncated, garbage, missing and unwritable logs as documented"
