@@ -22,6 +22,18 @@ double residual_sd(const Eigen::VectorXd& residual, int parameters) {
 
 }  // namespace
 
+std::vector<LayerCommands> layers_beneath(const LayerCommands& point) {
+  std::vector<LayerCommands> beneath;
+  if (point.substrate != Substrate::previous_layer) return beneath;
+  for (std::uint32_t k = 0; k < point.layer; ++k) {
+    LayerCommands c = point;
+    c.layer = k;
+    c.substrate = k == 0 ? Substrate::rough_floor : Substrate::previous_layer;
+    beneath.push_back(c);
+  }
+  return beneath;
+}
+
 WindowSettings window_seed_settings(const WindowSettings& settings, int k) {
   WindowSettings s = settings;
   s.seed = settings.seed + std::uint64_t(k);
@@ -65,6 +77,8 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   const int rows = n * window_seeds;
   Eigen::VectorXd y_runs(rows);
   for (int i = 0; i < n; ++i) y_runs.segment(i * window_seeds, window_seeds).setConstant(points[i].porosity);
+  std::vector<std::vector<LayerCommands>> beneath;
+  for (const CalibrationPoint& p : points) beneath.push_back(layers_beneath(p.commands));
   const auto t0 = std::chrono::steady_clock::now();
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_raw(rows);
@@ -75,11 +89,17 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       for (int k = 0; k < window_seeds; ++k) {
         WindowDem& window = windows[std::size_t(k)];
         window.reset_job();
-        const WindowResult r = window.run(points[i].commands, mu_r, std::chrono::steady_clock::time_point::max());
-        if (r.error != PredictError::none || r.bins == 0)
-          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + ", seed " +
-                                   std::to_string(window_seed_settings(settings, k).seed) + " (" +
+        const auto fail = [&](const WindowResult& r, const std::string& layer) {
+          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + layer +
+                                   ", seed " + std::to_string(window_seed_settings(settings, k).seed) + " (" +
                                    predict_error_name(r.error) + ")");
+        };
+        for (const LayerCommands& below : beneath[std::size_t(i)]) {
+          const WindowResult r = window.run(below, mu_r, std::chrono::steady_clock::time_point::max());
+          if (r.error != PredictError::none) fail(r, " (layer " + std::to_string(below.layer) + " beneath it)");
+        }
+        const WindowResult r = window.run(points[i].commands, mu_r, std::chrono::steady_clock::time_point::max());
+        if (r.error != PredictError::none || r.bins == 0) fail(r, "");
         raw(i * window_seeds + k) = r.porosity;
       }
     Eigen::MatrixXd B(rows, 2);

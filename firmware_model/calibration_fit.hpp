@@ -31,12 +31,19 @@ struct CalibrationFitReport {
   double window_seconds = 0;  // wall time of all window runs
 };
 
+// The layers a point stands on, to run before it (oldest first): none for a first layer; for a
+// point of layer K > 0 on previous_layer, layers 0 .. K - 1 of the same commands, layer 0 on the
+// rough floor, as the full engine's multi-layer run of one set of commands lays them (its layer
+// K measured). So a point on a previous layer is compared with a window that laid the same
+// layers beneath it, not with a first layer.
+std::vector<LayerCommands> layers_beneath(const LayerCommands& point);
+
 // The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The
 // predictor answers with settings.seed alone.
 WindowSettings window_seed_settings(const WindowSettings& settings, int k);
 
 // Fits the fast tier (linear least squares on fit_basis) and the window map: for each candidate
-// silica rolling friction runs the window at every point with `window_seeds` seeds, fits
+// silica rolling friction runs the window at every point (after the layers beneath it) with `window_seeds` seeds, fits
 // offset + scale by least squares over every (point, seed) run against the point's engine
 // porosity, and keeps the candidate whose seed means a map brings closest to the engine (the
 // stand-in's systematic error; model version 5, before it the single runs' residual). A

@@ -2,8 +2,9 @@
 # `recoat calibrate --points` keeps its contract (docs/cli.md): it fits again on the full-engine
 # points a calibration file keeps, with no engine run, writes a calibration this build's
 # predictor loads, and its --json has the error keys outside checks read (grid and held-out rms,
-# one run and the seed mean, per point the mapped runs); --doe with --points, and a file that is
-# not a calibration, exit 2 naming the problem.
+# one run and the seed mean, per point the mapped runs); with --doe as well it adds the sweeps'
+# points, a held-out point on a previous layer reported apart; a sweep measuring two layers at
+# once, and a file that is not a calibration, fail naming the problem.
 # Usage: calibrate_cli_test.sh RECOAT SHIPPED_CALIBRATION
 set -euo pipefail
 recoat=$1
@@ -89,11 +90,67 @@ set -e
 grep -q "width" <<<"$err" || { echo "--window width_mm=0.1: message was: $err"; exit 1; }
 [ ! -e "$dir/cal_bad/calibration.json" ] || { echo "a refused --window still wrote a calibration"; exit 1; }
 
+# --points with --doe: the file's points and the sweeps' together. A held-out point on a previous
+# layer, the second of two like layers as `recoat sweep --layers 1 --set process.layers=2` writes
+# it (a sweep.json made here: two engine layers are minutes), is read as layer 1 on the previous
+# layer, laid on a window layer of its own commands, and reported apart: the first layers' held-out
+# error is the same bits as without it.
+mkdir -p "$dir/prev/validation_prev" "$dir/prev_all/validation_prev"
+python3 - "$dir" <<'PY'
+import json, sys
+d = sys.argv[1]
+overrides = ["process.layers=1", "process.strip_width_mm=1.0", "process.job_box.length_mm=4.0",
+             "process.measure.region_y_mm=[1.5, 3.5]", "process.measure.bond_sample_length_mm=1.0",
+             "process.sand.charge_mg=3.5", "process.timing.settle_before_first_pass_s=0.008",
+             "process.timing.prefeed_s=0.005", "process.measure.bonds=false", "process.layers=2"]
+axes = [("speed_mm_s", "process.recoater.speed_mm_s", 160), ("silica_mass_fraction", "process.sand.silica_mass_fraction", 0.3),
+        ("layer_thickness_mm", "process.layer_thickness_mm", 0.28), ("amplitude_mm", "process.vibration.amplitude_mm", 0.05),
+        ("frequency_Hz", "process.vibration.frequency_Hz", 100)]
+point = {"point": "p000", "label": "prev_ref", "seeds": 3, "porosity_mean": 0.87, "porosity_values": [0.85, 0.87, 0.89]}
+for column, _, v in axes:
+    point[column] = v
+sweep = {"format_version": 1, "scene": "<default scene>", "overrides": overrides,
+         "swept": [{"key": k, "column": c, "values": [v]} for c, k, v in axes], "seeds": 3, "base_seed": 1,
+         "layers": "1", "points": [point]}
+json.dump(sweep, open(d + "/prev/validation_prev/sweep.json", "w"))
+sweep["layers"] = "all"  # both layers pooled: not one layer's porosity
+json.dump(sweep, open(d + "/prev_all/validation_prev/sweep.json", "w"))
+PY
+"$recoat" calibrate --points "$shipped" --doe "$dir/prev" --rolling 0.1 --window-seeds 4 --out "$dir/cal_prev" \
+  --json > "$dir/prev.json"
+python3 - "$dir/out.json" "$dir/prev.json" <<'PY'
+import json, sys
+alone, both = (json.load(open(f)) for f in sys.argv[1:])
+assert both["points_file"] == alone["points_file"] != "", (both["points_file"], alone["points_file"])
+assert both["doe"].endswith("/prev"), both["doe"]
+assert len(both["points"]) == len(alone["points"]), (len(both["points"]), len(alone["points"]))
+assert len(both["validation"]) == len(alone["validation"]) + 1, (len(both["validation"]), len(alone["validation"]))
+prev = [p for p in both["validation"] if p["commands"]["substrate"] == "previous_layer"]
+assert len(prev) == 1 and prev[0]["commands"]["layer"] == 1 and prev[0]["label"] == "prev_ref", prev
+assert prev[0]["seeds"] == 3 and abs(prev[0]["full_engine_porosity"] - 0.87) < 1e-12, prev[0]
+assert len(prev[0]["window_mapped_runs"]) == 4, prev[0]
+# The window laid layer 0 first: its answer is a second layer's, not the reference first layer's.
+first = [p for p in alone["points"] if p["commands"]["segments"][0]["speed_mm_s"] == 160
+         and p["commands"]["silica_mass_fraction"] == 0.3 and p["commands"]["thickness_mm"] == 0.28
+         and p["commands"]["segments"][0]["amplitude_mm"] == 0.05]
+assert len(first) == 1, first
+assert prev[0]["window_raw"] != first[0]["window_raw"], (prev[0]["window_raw"], first[0]["window_raw"])
+for answer in ("window_single_run", "window_seed_mean", "fitted"):
+    v = both["previous_layer_rms_error_pp"][answer]
+    assert isinstance(v, float) and 0 <= v < 100, (answer, v)
+    assert alone["previous_layer_rms_error_pp"][answer] is None, alone["previous_layer_rms_error_pp"]
+# The one-run error of the point alone is its own row's.
+assert abs(both["previous_layer_rms_error_pp"]["window_single_run"] - prev[0]["single_run_rms_error_pp"]) < 1e-9
+assert both["validation_rms_error_pp"] == alone["validation_rms_error_pp"], (both["validation_rms_error_pp"], alone["validation_rms_error_pp"])
+assert both["grid_rms_error_pp"] == alone["grid_rms_error_pp"]
+assert [m["previous_layer_rms_error_pp"] is not None for m in both["window_mean_maps"]] == [True], both["window_mean_maps"]
+PY
+# A two-layer sweep measuring both layers is not one layer's point: exit 2 naming the point.
 set +e
-err=$("$recoat" calibrate --points "$shipped" --doe "$dir" 2>&1); rc=$?
+err=$("$recoat" calibrate --points "$shipped" --doe "$dir/prev_all" --rolling 0.1 --window-seeds 1 --out "$dir/cal_bad2" 2>&1); rc=$?
 set -e
-[ $rc -eq 2 ] || { echo "--doe with --points: exit $rc, expected 2"; exit 1; }
-grep -q -- "--doe and --points" <<<"$err" || { echo "--doe with --points: message was: $err"; exit 1; }
+[ $rc -eq 2 ] || { echo "a two-layer sweep measuring all layers: exit $rc, expected 2"; exit 1; }
+grep -q "prev_ref" <<<"$err" || { echo "two layers, all measured: message was: $err"; exit 1; }
 echo '{"format_version": 1}' > "$dir/not_calibration.json"
 set +e
 err=$("$recoat" calibrate --points "$dir/not_calibration.json" 2>&1); rc=$?

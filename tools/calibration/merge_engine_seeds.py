@@ -8,8 +8,11 @@ the same commands, run with `recoat sweep ... --set scene.seed=N` so that they a
 than those already counted (run k uses scene.seed + k), are folded in exactly: the pooled mean,
 and the pooled sd from the two groups' sums of squares. A sweep point matches a kept point when
 its speed, silica mass fraction, thickness, amplitude and frequency are those of the point's one
-segment (first layer, rough floor, as the design's are); a sweep point that matches none is an
-error, and so is one whose seed list overlaps the count already kept (seeds 1..n).
+segment and it measures the same layer: a one-layer sweep a first layer on the rough floor (as the
+design's are), a sweep of process.layers = K + 1 measuring `--layers K` layer K on the layers
+beneath (`recoat calibrate` reads them so); a sweep point that matches none is an error, and so is
+one whose seed list overlaps the count already kept (seeds 1..n), and a sweep that measures more
+than one layer.
 
 Every seed the sweep finished is counted (porosity_values), as `recoat calibrate` counts them
 (tools/recoat/sweep_point_porosity.hpp), not the sweep's screened mean.
@@ -22,8 +25,24 @@ import os
 import sys
 
 
-def key(speed, fraction, thickness, amplitude, frequency):
-    return tuple(round(float(v), 9) for v in (speed, fraction, thickness, amplitude, frequency))
+def key(speed, fraction, thickness, amplitude, frequency, layer):
+    return tuple(round(float(v), 9) for v in (speed, fraction, thickness, amplitude, frequency)) + (int(layer),)
+
+
+def sweep_layer(path, sweep):
+    """The one layer a sweep measures: 0 for a one-layer run, K for process.layers = K + 1 with
+    --layers K (the last --set of process.layers wins, as in the sweep); else exits naming it."""
+    layers = 1
+    for o in sweep.get("overrides", []):
+        if o.startswith("process.layers="):
+            layers = int(o.split("=", 1)[1])
+    measured = str(sweep.get("layers", "all"))
+    if layers == 1 and measured in ("all", "0"):
+        return 0
+    if layers > 1 and measured == str(layers - 1):
+        return layers - 1
+    sys.exit("%s: runs %d layers and measures layers '%s': a point is one layer, the first of a one-layer "
+             "run or the last of K + 1 (recoat sweep --layers K)" % (path, layers, measured))
 
 
 def point_key(p):
@@ -31,7 +50,9 @@ def point_key(p):
     if len(c["segments"]) != 1:
         raise ValueError("a kept point with %d segments: only one-segment design points merge" % len(c["segments"]))
     s = c["segments"][0]
-    return key(s["speed_mm_s"], c["silica_mass_fraction"], c["thickness_mm"], s["amplitude_mm"], s["frequency_Hz"])
+    layer = c["layer"] if c.get("substrate") == "previous_layer" else 0
+    return key(s["speed_mm_s"], c["silica_mass_fraction"], c["thickness_mm"], s["amplitude_mm"], s["frequency_Hz"],
+               layer)
 
 
 def merge(n1, mean1, sd1, values):
@@ -53,9 +74,11 @@ def main(argv):
     kept = {point_key(p): p for p in cal["points"]}
     for d in sweeps:
         path = os.path.join(d, "sweep.json")
-        for sp in json.load(open(path))["points"]:
+        sweep = json.load(open(path))
+        layer = sweep_layer(path, sweep)
+        for sp in sweep["points"]:
             k = key(sp["speed_mm_s"], sp["silica_mass_fraction"], sp["layer_thickness_mm"], sp["amplitude_mm"],
-                    sp["frequency_Hz"])
+                    sp["frequency_Hz"], layer)
             if k not in kept:
                 sys.exit("%s: point %s matches no point of %s" % (path, sp.get("label"), cal_path))
             p = kept[k]

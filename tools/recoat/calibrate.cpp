@@ -10,7 +10,10 @@
 // `recoat sweep` of this binary into OUT/doe/ (resumable: a rerun redoes only missing runs).
 // The calibration points go to firmware::fit_calibration; the held-out points are predicted with
 // the fitted calibration (window DEM mapped, and the fitted tier) and compared with the full
-// engine. Options and every --json key: docs/cli.md.
+// engine. A point may also be the last of K + 1 like layers (a sweep of process.layers = K + 1
+// measuring layer K): the window then lays the same K layers beneath it first, and held-out
+// points on a previous layer are reported apart from the first layers. Options and every --json
+// key: docs/cli.md.
 #include "tools/recoat/commands.hpp"
 #include "tools/recoat/realtime_common.hpp"
 #include "tools/recoat/sweep_point_porosity.hpp"
@@ -208,9 +211,16 @@ std::vector<DoePoint> read_doe(const std::string& dir) {
                                                                       : sim::load_scene_file(scene_name, o);
       if (!scene.process) throw std::runtime_error(file + ": the sweep's scene has no [process]");
       const sim::ProcessSettings& ps = *scene.process;
-      if (ps.layers != 1)
-        throw BadInput(file + ": point '" + label + "' runs " + std::to_string(ps.layers) +
-                       " layers; calibration points are one layer on the rough floor");
+      // A point is one layer: the first, on the rough floor (a one-layer run), or the last of a
+      // run of like layers, on the layers beneath it (`recoat sweep --layers K` with
+      // process.layers = K + 1). The window lays the same layers beneath it (layers_beneath).
+      const std::string measured = j.value("layers", std::string("all"));
+      const int last = ps.layers - 1;
+      const bool first_layer = ps.layers == 1 && (measured == "all" || measured == "0");
+      if (!first_layer && !(ps.layers > 1 && measured == std::to_string(last)))
+        throw BadInput(file + ": point '" + label + "' runs " + std::to_string(ps.layers) + " layers and measures layers '" +
+                       measured + "'; a calibration point is one layer on the rough floor, or the last of K + 1 "
+                       "like layers (recoat sweep --layers K)");
       DoePoint d;
       d.sweep = name;
       d.label = label;
@@ -219,7 +229,8 @@ std::vector<DoePoint> read_doe(const std::string& dir) {
       firmware::LayerCommands& c = d.point.commands;
       c.thickness_mm = ps.layer_thickness_m * 1e3;
       c.silica_mass_fraction = ps.sand.silica_mass_fraction;
-      c.substrate = firmware::Substrate::rough_floor;
+      c.layer = std::uint32_t(last);
+      c.substrate = last == 0 ? firmware::Substrate::rough_floor : firmware::Substrate::previous_layer;
       c.segment_count = 1;
       c.segments[0] = {ps.job_box.length_m * 1e3, ps.recoater.speed_m_s * 1e3, ps.vibration.frequency_Hz,
                        ps.vibration.amplitude_m * 1e3};
@@ -378,21 +389,30 @@ void print_rows(const char* title, const std::vector<Row>& rows) {
 }
 
 int run_calibrate(const CalibrateOptions& opt) {
-  if (!opt.doe_dir.empty() && !opt.points_file.empty()) throw BadInput("--doe and --points: give one source of points");
   // Read (and checked by the core) before the design runs: a typo must not cost hours of engine runs.
   const firmware::WindowSettings settings = window_settings(opt.window);
-  std::string doe_dir = !opt.points_file.empty() ? opt.points_file : opt.doe_dir;
-  if (doe_dir.empty()) {
+  // --points and --doe together: the file's points and the sweeps' (say, new held-out points).
+  std::string doe_dir = opt.doe_dir;
+  if (doe_dir.empty() && opt.points_file.empty()) {
     doe_dir = opt.out_dir + (opt.quick ? "/doe_quick" : "/doe");
     run_design(doe_dir, opt);
   }
-  const std::vector<DoePoint> doe = opt.points_file.empty() ? read_doe(doe_dir) : read_file_points(opt.points_file);
+  std::vector<DoePoint> doe;
+  if (!opt.points_file.empty()) doe = read_file_points(opt.points_file);
+  if (!doe_dir.empty())
+    for (DoePoint& d : read_doe(doe_dir)) doe.push_back(std::move(d));
   std::vector<firmware::CalibrationPoint> fit_points;
   for (const auto& d : doe)
     if (!d.validation) fit_points.push_back(d.point);
   // The sweeps' job should be the one the full-engine predictor runs (short default, bonds off).
+  // The layer count is the point's own (a point on a previous layer runs more), not the job's.
+  const auto job_of = [](std::vector<std::string> o) {
+    o.erase(std::remove_if(o.begin(), o.end(), [](const std::string& v) { return v.rfind("process.layers=", 0) == 0; }),
+            o.end());
+    return o;
+  };
   for (const auto& d : doe)
-    if (d.overrides != design_overrides(false) && d.overrides != design_overrides(true)) {
+    if (job_of(d.overrides) != job_of(design_overrides(false)) && job_of(d.overrides) != job_of(design_overrides(true))) {
       std::cerr << "calibrate: note: sweep " << d.sweep
                 << " was not run with the design's overrides (short default, bonds off); its porosity is for "
                    "the job it ran\n";
@@ -410,7 +430,9 @@ int run_calibrate(const CalibrateOptions& opt) {
   const firmware::Calibration cal =
       firmware::fit_calibration(fit_points, settings, sand, candidates, &report, window_seeds);
 
-  std::vector<Row> fit_rows, validation_rows;
+  // Held-out points on a previous layer are reported apart (previous_layer_rows): the headline
+  // held-out error stays the first layers' one, comparable with earlier calibrations.
+  std::vector<Row> fit_rows, validation_rows, previous_layer_rows;
   std::size_t k = 0;
   for (const auto& d : doe)
     if (!d.validation) {
@@ -429,16 +451,23 @@ int run_calibrate(const CalibrateOptions& opt) {
       Row r{&d, 0, 0, predictors[0]->predict_fitted(d.point.commands).porosity, {}, {}};
       for (auto& predictor : predictors) {
         predictor->reset_job();
+        const auto fail = [&](const firmware::WindowResult& w, const std::string& layer) {
+          throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label + "'" + layer +
+                                   " failed: " + firmware::predict_error_name(w.error));
+        };
+        for (const firmware::LayerCommands& below : firmware::layers_beneath(d.point.commands)) {
+          const firmware::WindowResult w = predictor->run_window(below, cal.silica_rolling_friction, 1e9);
+          if (w.error != firmware::PredictError::none) fail(w, " (layer " + std::to_string(below.layer) + " beneath it)");
+        }
         const firmware::WindowResult w = predictor->run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
-        if (w.error != firmware::PredictError::none)
-          throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label +
-                                   "' failed: " + firmware::predict_error_name(w.error));
+        if (w.error != firmware::PredictError::none) fail(w, "");
         r.window_raw += w.porosity / window_seeds;
         r.window_mapped_runs.push_back(cal.map_window(w.porosity));
         r.window_raw_runs.push_back(w.porosity);
       }
       r.window_mapped = cal.map_window(r.window_raw);
-      validation_rows.push_back(r);
+      (d.point.commands.substrate == firmware::Substrate::previous_layer ? previous_layer_rows : validation_rows)
+          .push_back(r);
     }
 
   sim::CalibrationRecord record;
@@ -450,11 +479,13 @@ int run_calibrate(const CalibrateOptions& opt) {
 
   json j;
   j["calibration_file"] = file;
-  j["doe"] = doe_dir;
+  j["doe"] = doe_dir.empty() ? opt.points_file : doe_dir;
+  j["points_file"] = opt.points_file;
   j["points"] = json::array();
   for (const auto& r : fit_rows) j["points"].push_back(row_json(r));
   j["validation"] = json::array();
   for (const auto& r : validation_rows) j["validation"].push_back(row_json(r));
+  for (const auto& r : previous_layer_rows) j["validation"].push_back(row_json(r));
   j["window_residual_sd"] = cal.window_residual_sd;
   j["fitted_residual_sd"] = cal.fitted_residual_sd;
   j["silica_rolling_friction"] = cal.silica_rolling_friction;
@@ -471,6 +502,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["window_seeds"] = window_seeds;
   j["grid_rms_error_pp"] = rms_json(fit_rows);
   j["validation_rms_error_pp"] = rms_json(validation_rows);
+  j["previous_layer_rms_error_pp"] = rms_json(previous_layer_rows);
   j["window_seconds"] = report.window_seconds;
   j["window_mean_maps"] = json::array();
   for (const auto& m : cal.mean_maps)
@@ -480,7 +512,9 @@ int run_calibrate(const CalibrateOptions& opt) {
                                        {"scale", finite_or_null(m.scale)},
                                        {"residual_sd", finite_or_null(m.residual_sd)},
                                        {"grid_rms_error_pp", finite_or_null(mean_of_runs_rms_pp(fit_rows, cal, m.runs))},
-                                       {"validation_rms_error_pp", finite_or_null(mean_of_runs_rms_pp(validation_rows, cal, m.runs))}});
+                                       {"validation_rms_error_pp", finite_or_null(mean_of_runs_rms_pp(validation_rows, cal, m.runs))},
+                                       {"previous_layer_rms_error_pp",
+                                        finite_or_null(mean_of_runs_rms_pp(previous_layer_rows, cal, m.runs))}});
   for (auto* key : {"window_residual_sd", "fitted_residual_sd"})
     if (!std::isfinite(j[key].get<double>())) j[key] = nullptr;
   if (opt.json) {
@@ -489,6 +523,8 @@ int run_calibrate(const CalibrateOptions& opt) {
   }
   print_rows("calibration points (fitted on): porosity, full engine vs window (raw, mapped) and fitted tier", fit_rows);
   print_rows("held-out validation points (not fitted on)", validation_rows);
+  if (!previous_layer_rows.empty())
+    print_rows("held-out points on a previous layer (the last of like layers; not fitted on)", previous_layer_rows);
   std::printf("\nsilica rolling friction %.3f (candidates:", cal.silica_rolling_friction);
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
     std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f", report.rolling_candidates[i],
@@ -512,6 +548,17 @@ int run_calibrate(const CalibrateOptions& opt) {
       std::printf("mean of %d window runs: full = %.4f + %.4f x mean, residual sd %.4f; rms error grid %.2f, held out %.2f pp\n",
                   m.runs, m.offset, m.scale, m.residual_sd, mean_of_runs_rms_pp(fit_rows, cal, m.runs),
                   mean_of_runs_rms_pp(validation_rows, cal, m.runs));
+  if (!previous_layer_rows.empty()) {
+    const SamplingNoise prev_noise = sampling_noise(previous_layer_rows);
+    std::printf("held out on a previous layer (%zu points): rms error one window run %.2f, mean over %d seeds %.2f, "
+                "fitted tier %.2f pp; engine standard error %.2f, noise-corrected %.2f",
+                previous_layer_rows.size(), rms_pp(previous_layer_rows, Answer::window_single_run), window_seeds,
+                rms_pp(previous_layer_rows, Answer::window_seed_mean), rms_pp(previous_layer_rows, Answer::fitted),
+                prev_noise.engine_pp, prev_noise.window_corrected_pp);
+    for (const auto& m : cal.mean_maps)
+      if (m.runs > 0) std::printf("; mean of %d runs %.2f", m.runs, mean_of_runs_rms_pp(previous_layer_rows, cal, m.runs));
+    std::printf("\n");
+  }
   std::printf("wrote %s (window runs %.1f s)\n", file.c_str(), report.window_seconds);
   return 0;
 }
@@ -526,10 +573,10 @@ void add_calibrate_command(CLI::App& app) {
                                          "(default out/calibration)");
   cmd->add_option("--doe", opt->doe_dir,
                   "read the design's full-engine results from the sweep.json files in DIR's subdirectories "
-                  "(validation* = held out) instead of running it");
+                  "(validation* = held out) instead of running it; with --points, added to the file's points");
   cmd->add_option("--points", opt->points_file,
                   "fit on the full-engine points kept in this calibration file (any model version) instead of "
-                  "running the design");
+                  "running the design (with --doe DIR: and DIR's points)");
   cmd->add_option("--jobs", opt->jobs, "full-engine runs at once when running the design (default 2)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--seeds", opt->seeds, "full-engine seeds per design point when running the design (default 8)")
