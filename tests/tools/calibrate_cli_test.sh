@@ -35,7 +35,7 @@ for key in ("grid_rms_error_pp", "validation_rms_error_pp"):
     # Both standard errors, recomputed from the points they summarise (the engine's sd and seeds,
     # the window's mapped runs): rms over the points of sd / sqrt(count), in pp.
     import statistics
-    rows = j["points"] if key == "grid_rms_error_pp" else j["validation"]
+    rows = j["points"] if key == "grid_rms_error_pp" else [p for p in j["validation"] if p["commands"]["substrate"] == "rough_floor"]
     se_e = (sum((100 * p["porosity_sd"]) ** 2 / p["seeds"] for p in rows) / len(rows)) ** 0.5
     se_w = (sum((100 * statistics.stdev(p["window_mapped_runs"])) ** 2 / len(p["window_mapped_runs"])
                 for p in rows) / len(rows)) ** 0.5
@@ -125,8 +125,8 @@ assert both["points_file"] == alone["points_file"] != "", (both["points_file"], 
 assert both["doe"].endswith("/prev"), both["doe"]
 assert len(both["points"]) == len(alone["points"]), (len(both["points"]), len(alone["points"]))
 assert len(both["validation"]) == len(alone["validation"]) + 1, (len(both["validation"]), len(alone["validation"]))
-prev = [p for p in both["validation"] if p["commands"]["substrate"] == "previous_layer"]
-assert len(prev) == 1 and prev[0]["commands"]["layer"] == 1 and prev[0]["label"] == "prev_ref", prev
+prev = [p for p in both["validation"] if p["label"] == "prev_ref"]
+assert len(prev) == 1 and prev[0]["commands"]["layer"] == 1 and prev[0]["commands"]["substrate"] == "previous_layer", prev
 assert prev[0]["seeds"] == 3 and abs(prev[0]["full_engine_porosity"] - 0.87) < 1e-12, prev[0]
 assert len(prev[0]["window_mapped_runs"]) == 4, prev[0]
 # The window laid layer 0 first: its answer is a second layer's, not the reference first layer's.
@@ -135,12 +135,18 @@ first = [p for p in alone["points"] if p["commands"]["segments"][0]["speed_mm_s"
          and p["commands"]["segments"][0]["amplitude_mm"] == 0.05]
 assert len(first) == 1, first
 assert prev[0]["window_raw"] != first[0]["window_raw"], (prev[0]["window_raw"], first[0]["window_raw"])
+# The held-out rows on a previous layer come after the first layers', and their one-run rms error
+# is the rms of their rows' (the file's own such points and the sweep's).
+subs = [p["commands"]["substrate"] for p in both["validation"]]
+assert subs == sorted(subs, key=lambda s: s == "previous_layer"), subs
+on_prev = [p for p in both["validation"] if p["commands"]["substrate"] == "previous_layer"]
+one_run = (sum(p["single_run_rms_error_pp"] ** 2 for p in on_prev) / len(on_prev)) ** 0.5
+assert abs(both["previous_layer_rms_error_pp"]["window_single_run"] - one_run) < 1e-9, (both["previous_layer_rms_error_pp"], one_run)
 for answer in ("window_single_run", "window_seed_mean", "fitted"):
     v = both["previous_layer_rms_error_pp"][answer]
     assert isinstance(v, float) and 0 <= v < 100, (answer, v)
-    assert alone["previous_layer_rms_error_pp"][answer] is None, alone["previous_layer_rms_error_pp"]
-# The one-run error of the point alone is its own row's.
-assert abs(both["previous_layer_rms_error_pp"]["window_single_run"] - prev[0]["single_run_rms_error_pp"]) < 1e-9
+    if not any(p["commands"]["substrate"] == "previous_layer" for p in alone["validation"]):
+        assert alone["previous_layer_rms_error_pp"][answer] is None, alone["previous_layer_rms_error_pp"]
 assert both["validation_rms_error_pp"] == alone["validation_rms_error_pp"], (both["validation_rms_error_pp"], alone["validation_rms_error_pp"])
 assert both["grid_rms_error_pp"] == alone["grid_rms_error_pp"]
 assert [m["previous_layer_rms_error_pp"] is not None for m in both["window_mean_maps"]] == [True], both["window_mean_maps"]

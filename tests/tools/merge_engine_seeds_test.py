@@ -16,6 +16,8 @@ import tempfile
 script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "calibration",
                       "merge_engine_seeds.py")
 cal = json.load(open(sys.argv[1]))
+# First layers only, so that another layer of point 0's commands is a point the file lacks.
+cal["points"] = [p for p in cal["points"] if p["commands"].get("substrate") != "previous_layer"]
 old = [0.7, 0.9]  # the kept point's seeds 1..2, as if they had been run
 cal["points"][0].update(full_engine_porosity=statistics.mean(old), porosity_sd=statistics.stdev(old), seeds=2)
 c = cal["points"][0]["commands"]

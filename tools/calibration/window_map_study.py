@@ -5,7 +5,9 @@
 1. Averaging K window seeds: the offset + scale map fitted by least squares on the means of K
    consecutive window seeds per calibration point (instead of on single runs; seeds // K means
    per point, so with 6 seeds K = 4 uses the first 4), and the rms error
-   of those means on the grid and on the held-out points. K = 1 is the shipped single-run map.
+   of those means on the grid and on the held-out points (first layers; held-out points on a
+   previous layer, if any, in a column of their own, as `recoat calibrate` reports them apart).
+   K = 1 is the shipped single-run map.
    `recoat calibrate` fits the same maps for K = 2 .. 8 (its `window_mean_maps`, which the
    predictor uses; calibrate_cli_test checks the two agree); this goes on to every K.
 2. A map with command terms, porosity = a + b * window + c (h/h0 - 1) + d (v/v0 - 1), fitted on
@@ -40,10 +42,12 @@ def least_squares(rows, targets):
     return [a[i][k] / a[i][i] for i in range(k)]
 
 
-def points(doc, key):
+def points(doc, key, previous_layer=False):
     offset, scale = doc["window_offset"], doc["window_scale"]
     out = []
     for p in doc[key]:
+        if (p["commands"].get("substrate") == "previous_layer") != previous_layer:
+            continue
         segment = p["commands"]["segments"][0]
         out.append({"engine": p["full_engine_porosity"], "v": segment["speed_mm_s"], "h": p["commands"]["thickness_mm"],
                     "raw": [(m - offset) / scale for m in p["window_mapped_runs"]]})
@@ -55,14 +59,17 @@ def main():
         sys.exit(__doc__)
     doc = json.load(open(sys.argv[1]))
     grid, held = points(doc, "points"), points(doc, "validation")
-    seeds = min(len(p["raw"]) for p in grid + held)
+    previous = points(doc, "validation", previous_layer=True)
+    seeds = min(len(p["raw"]) for p in grid + held + previous)
 
-    print("K window seeds averaged | map fitted on K-seed means | grid rms pp | held-out rms pp")
+    print("K window seeds averaged | map fitted on K-seed means | grid rms pp | held-out rms pp"
+          + (" | held out on a previous layer, rms pp" if previous else ""))
     for k in range(1, seeds + 1):
         means = lambda p: [statistics.mean(p["raw"][i:i + k]) for i in range(0, seeds - k + 1, k)]
         a, b = least_squares([[1.0, m] for p in grid for m in means(p)], [p["engine"] for p in grid for m in means(p)])
         rms = lambda ps: 100 * math.sqrt(statistics.mean((a + b * m - p["engine"]) ** 2 for p in ps for m in means(p)))
-        print(f"{k} | {a:.3f} + {b:.3f} x window | {rms(grid):.2f} | {rms(held):.2f}")
+        print(f"{k} | {a:.3f} + {b:.3f} x window | {rms(grid):.2f} | {rms(held):.2f}"
+              + (f" | {rms(previous):.2f}" if previous else ""))
 
     basis = lambda p, r: [1.0, r, p["h"] / H0_MM - 1, p["v"] / V0_MM_S - 1]
     c = least_squares([basis(p, r) for p in grid for r in p["raw"]], [p["engine"] for p in grid for r in p["raw"]])
