@@ -64,8 +64,9 @@ grep -q "silica_sphere_scale = 0.300000 is outside 0.5-1.5" <<<"$err" || { echo 
 # --layers: a job of like layers, pooled as the bridge pools them: layer 2 averages its own run
 # and layer 1's (layer 0, on the rough floor, is not like them; the shipped calibration has the
 # map for a 2-run mean), and nothing is pooled with --no-layer-pooling. Only the real-time model
-# lays a job.
-job=$("$recoat" predict --layers 3 --json)
+# lays a job. A long deadline: on a loaded machine the default 1 s can send a layer down the
+# ladder to the fitted tier (no window runs), which is the ladder's job, not what this checks.
+job=$("$recoat" predict --layers 3 --deadline 30 --json)
 python3 - "$job" <<'PY'
 import json, sys
 d = json.loads(sys.argv[1])
@@ -74,7 +75,7 @@ assert runs == [(0, 1, 0), (1, 1, 0), (2, 2, 1)], runs  # layer 0 is on the floo
 assert d["porosity"] == d["layers"][-1]["porosity"], d
 assert d["commands"]["substrate"] == "previous_layer", d["commands"]
 PY
-job=$("$recoat" predict --layers 3 --no-layer-pooling --json)
+job=$("$recoat" predict --layers 3 --no-layer-pooling --deadline 30 --json)
 grep -q '"window_runs_from_earlier_layers": 1' <<<"$job" && { echo "--no-layer-pooling pooled: $job"; exit 1; }
 set +e
 err=$("$recoat" predict --layers 2 --model full 2>&1); rc=$?
