@@ -25,12 +25,7 @@ double residual_sd(const Eigen::VectorXd& residual, int parameters) {
 std::vector<LayerCommands> layers_beneath(const LayerCommands& point) {
   std::vector<LayerCommands> beneath;
   if (point.substrate != Substrate::previous_layer) return beneath;
-  for (std::uint32_t k = 0; k < point.layer; ++k) {
-    LayerCommands c = point;
-    c.layer = k;
-    c.substrate = k == 0 ? Substrate::rough_floor : Substrate::previous_layer;
-    beneath.push_back(c);
-  }
+  for (std::uint32_t k = 0; k < point.layer; ++k) beneath.push_back(like_layer(point, k));
   return beneath;
 }
 
@@ -77,8 +72,6 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   const int rows = n * window_seeds;
   Eigen::VectorXd y_runs(rows);
   for (int i = 0; i < n; ++i) y_runs.segment(i * window_seeds, window_seeds).setConstant(points[i].porosity);
-  std::vector<std::vector<LayerCommands>> beneath;
-  for (const CalibrationPoint& p : points) beneath.push_back(layers_beneath(p.commands));
   const auto t0 = std::chrono::steady_clock::now();
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_raw(rows);
@@ -89,18 +82,14 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       for (int k = 0; k < window_seeds; ++k) {
         WindowDem& window = windows[std::size_t(k)];
         window.reset_job();
-        const auto fail = [&](const WindowResult& r, const std::string& layer) {
-          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + layer +
+        const PointWindowRun r = run_point_window(points[i].commands, [&](const LayerCommands& c) {
+          return window.run(c, mu_r, std::chrono::steady_clock::time_point::max());
+        });
+        if (r.result.error != PredictError::none || r.result.bins == 0)
+          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + r.where() +
                                    ", seed " + std::to_string(window_seed_settings(settings, k).seed) + " (" +
-                                   predict_error_name(r.error) + ")");
-        };
-        for (const LayerCommands& below : beneath[std::size_t(i)]) {
-          const WindowResult r = window.run(below, mu_r, std::chrono::steady_clock::time_point::max());
-          if (r.error != PredictError::none) fail(r, " (layer " + std::to_string(below.layer) + " beneath it)");
-        }
-        const WindowResult r = window.run(points[i].commands, mu_r, std::chrono::steady_clock::time_point::max());
-        if (r.error != PredictError::none || r.bins == 0) fail(r, "");
-        raw(i * window_seeds + k) = r.porosity;
+                                   predict_error_name(r.result.error) + ")");
+        raw(i * window_seeds + k) = r.result.porosity;
       }
     Eigen::MatrixXd B(rows, 2);
     B.col(0).setOnes();

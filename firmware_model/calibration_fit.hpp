@@ -7,6 +7,7 @@
 #include "firmware_model/calibration.hpp"
 #include "firmware_model/window_dem.hpp"
 
+#include <string>
 #include <vector>
 
 namespace recoat::firmware {
@@ -37,6 +38,32 @@ struct CalibrationFitReport {
 // K measured). So a point on a previous layer is compared with a window that laid the same
 // layers beneath it, not with a first layer.
 std::vector<LayerCommands> layers_beneath(const LayerCommands& point);
+
+// A point's window run: the layers beneath it, then the point itself, by `run` (LayerCommands ->
+// WindowResult, a fresh job's window). The fit and `recoat calibrate`'s held-out report both
+// measure a point so. On a failure, the failed layer's result and which layer it was.
+struct PointWindowRun {
+  WindowResult result;
+  bool beneath_failed = false;  // result is that of layer `failed_layer` beneath the point
+  std::uint32_t failed_layer = 0;
+  std::string where() const {
+    return beneath_failed ? " (layer " + std::to_string(failed_layer) + " beneath it)" : std::string();
+  }
+};
+template <class Run>
+PointWindowRun run_point_window(const LayerCommands& point, Run&& run) {
+  PointWindowRun r;
+  for (const LayerCommands& below : layers_beneath(point)) {
+    r.result = run(below);
+    if (r.result.error != PredictError::none) {
+      r.beneath_failed = true;
+      r.failed_layer = below.layer;
+      return r;
+    }
+  }
+  r.result = run(point);
+  return r;
+}
 
 // The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The
 // predictor answers with settings.seed alone.

@@ -56,6 +56,14 @@ struct LayerCommands {
   }
 };
 
+// Layer k of a job of like layers: these commands, layer 0 on the rough floor and each next one
+// on the one before (as the full engine lays process.layers of one set of commands).
+inline LayerCommands like_layer(LayerCommands c, std::uint32_t k) {
+  c.layer = k;
+  c.substrate = k == 0 ? Substrate::rough_floor : Substrate::previous_layer;
+  return c;
+}
+
 // The rungs of the fidelity ladder, cheapest first. What each means is in docs/accuracy.md.
 enum class Fidelity : std::uint8_t {
   none,         // no answer (an error, or nothing fitted the deadline)

@@ -229,8 +229,7 @@ std::vector<DoePoint> read_doe(const std::string& dir) {
       firmware::LayerCommands& c = d.point.commands;
       c.thickness_mm = ps.layer_thickness_m * 1e3;
       c.silica_mass_fraction = ps.sand.silica_mass_fraction;
-      c.layer = std::uint32_t(last);
-      c.substrate = last == 0 ? firmware::Substrate::rough_floor : firmware::Substrate::previous_layer;
+      c = firmware::like_layer(c, std::uint32_t(last));
       c.segment_count = 1;
       c.segments[0] = {ps.job_box.length_m * 1e3, ps.recoater.speed_m_s * 1e3, ps.vibration.frequency_Hz,
                        ps.vibration.amplitude_m * 1e3};
@@ -451,16 +450,13 @@ int run_calibrate(const CalibrateOptions& opt) {
       Row r{&d, 0, 0, predictors[0]->predict_fitted(d.point.commands).porosity, {}, {}};
       for (auto& predictor : predictors) {
         predictor->reset_job();
-        const auto fail = [&](const firmware::WindowResult& w, const std::string& layer) {
-          throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label + "'" + layer +
+        const firmware::PointWindowRun run = firmware::run_point_window(
+            d.point.commands,
+            [&](const firmware::LayerCommands& c) { return predictor->run_window(c, cal.silica_rolling_friction, 1e9); });
+        const firmware::WindowResult& w = run.result;
+        if (w.error != firmware::PredictError::none)
+          throw std::runtime_error("window run of held-out point " + d.sweep + " '" + d.label + "'" + run.where() +
                                    " failed: " + firmware::predict_error_name(w.error));
-        };
-        for (const firmware::LayerCommands& below : firmware::layers_beneath(d.point.commands)) {
-          const firmware::WindowResult w = predictor->run_window(below, cal.silica_rolling_friction, 1e9);
-          if (w.error != firmware::PredictError::none) fail(w, " (layer " + std::to_string(below.layer) + " beneath it)");
-        }
-        const firmware::WindowResult w = predictor->run_window(d.point.commands, cal.silica_rolling_friction, 1e9);
-        if (w.error != firmware::PredictError::none) fail(w, "");
         r.window_raw += w.porosity / window_seeds;
         r.window_mapped_runs.push_back(cal.map_window(w.porosity));
         r.window_raw_runs.push_back(w.porosity);

@@ -89,10 +89,7 @@ void add_predict_command(CLI::App& app) {
           // is the answer printed at the top.
           nlohmann::json layers = nlohmann::json::array();
           for (int k = 0; k < opt->layers; ++k) {
-            firmware::LayerCommands ck = c;
-            ck.layer = std::uint32_t(k);
-            ck.substrate = k == 0 ? firmware::Substrate::rough_floor : firmware::Substrate::previous_layer;
-            p = rt.predict(ck, opt->deadline_s);
+            p = rt.predict(firmware::like_layer(c, std::uint32_t(k)), opt->deadline_s);
             nlohmann::json l = prediction_json(p);
             l.erase("porosity_profile");
             l["layer"] = k;
@@ -103,8 +100,7 @@ void add_predict_command(CLI::App& app) {
                           p.window_runs_from_earlier_layers, p.compute_s);
             if (p.fidelity == firmware::Fidelity::none) break;
           }
-          c.layer = std::uint32_t(opt->layers - 1);
-          c.substrate = opt->layers > 1 ? firmware::Substrate::previous_layer : c.substrate;
+          c = firmware::like_layer(c, std::uint32_t(opt->layers - 1));  // layers > 1: on the previous layer
           j["layers"] = layers;
         } else if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
           // The layer below is this predictor's own: lay it first with the same commands (the
