@@ -32,7 +32,9 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //  5: the pile and feed are dropped in the last segment's run-on (drop_pile_after_mm 0.3) and
 //     the measured stretch is 4.5 mm (was 3): the same raw porosity per mm, a third less noise
 //     variance at the same cost.
-inline constexpr int kRealtimeModelVersion = 5;
+//  6: the fitted tier answers a layer on a previous layer with fitted_previous_layer_offset
+//     added (5 answered it as a first layer: 4.05 pp rms on the held-out previous-layer points).
+inline constexpr int kRealtimeModelVersion = 6;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;
@@ -53,6 +55,11 @@ struct Calibration {
   // The fast tier.
   std::array<double, kFitTerms> fitted_coefficients{};
   double fitted_residual_sd = 0;  // over the calibration points, porosity fraction
+  // What a layer on a previous layer adds to the fitted tier's porosity (fraction): the
+  // calibrated window's rise from a first layer to the second of like layers, over the fit's
+  // first-layer points (calibration_fit.hpp). From the window, not the engine, because the
+  // engine's points on a previous layer are few and are kept for the held-out check.
+  double fitted_previous_layer_offset = 0;
 
   // The reduced core's free parameters.
   // Shape stand-in: the rolling friction the silica spheres carry in place of the clumps' shape.

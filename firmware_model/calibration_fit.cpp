@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cmath>
@@ -37,7 +38,7 @@ WindowSettings window_seed_settings(const WindowSettings& settings, int k) {
 
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,
                             const SandAndMachine& sand, const std::vector<double>& rolling_candidates,
-                            CalibrationFitReport* report, int window_seeds) {
+                            CalibrationFitReport* report, int window_seeds, int substrate_rise_seeds) {
   const int n = int(points.size());
   if (n < kFitTerms + 1)
     throw std::invalid_argument("calibration: " + std::to_string(n) + " points; the fit needs at least " +
@@ -48,17 +49,8 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   cal.points = n;
   cal.settings_hash = settings.hash();
 
-  // The fast tier: ordinary least squares on the basis (QR, for conditioning).
-  Eigen::MatrixXd A(n, kFitTerms);
   Eigen::VectorXd y(n);
-  for (int i = 0; i < n; ++i) {
-    const auto phi = fit_basis(points[i].commands);
-    for (int k = 0; k < kFitTerms; ++k) A(i, k) = phi[k];
-    y(i) = points[i].porosity;
-  }
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
-  for (int k = 0; k < kFitTerms; ++k) cal.fitted_coefficients[k] = c(k);
-  cal.fitted_residual_sd = residual_sd(y - A * c, kFitTerms);
+  for (int i = 0; i < n; ++i) y(i) = points[i].porosity;
 
   // The window: for each candidate shape stand-in, raw porosities at every point and seed. The
   // candidate kept is the one whose seed means a linear map brings closest to the engine: the
@@ -75,21 +67,34 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   const auto t0 = std::chrono::steady_clock::now();
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_raw(rows);
+  std::vector<double> best_rise;
+  const int rise_seeds = std::min(window_seeds, substrate_rise_seeds);
   if (report) *report = {};
+  const auto failed = [&](int i, int k, const std::string& where, PredictError e) {
+    return std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + where +
+                              ", seed " + std::to_string(window_seed_settings(settings, k).seed) + " (" +
+                              predict_error_name(e) + ")");
+  };
   for (double mu_r : rolling_candidates) {
     Eigen::VectorXd raw(rows);
+    std::vector<double> rise;
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < window_seeds; ++k) {
         WindowDem& window = windows[std::size_t(k)];
-        window.reset_job();
-        const PointWindowRun r = run_point_window(points[i].commands, [&](const LayerCommands& c) {
+        const auto run = [&](const LayerCommands& c) {
           return window.run(c, mu_r, std::chrono::steady_clock::time_point::max());
-        });
-        if (r.result.error != PredictError::none || r.result.bins == 0)
-          throw std::runtime_error("calibration: the window DEM failed at point " + std::to_string(i) + r.where() +
-                                   ", seed " + std::to_string(window_seed_settings(settings, k).seed) + " (" +
-                                   predict_error_name(r.result.error) + ")");
+        };
+        window.reset_job();
+        const PointWindowRun r = run_point_window(points[i].commands, run);
+        if (r.result.error != PredictError::none || r.result.bins == 0) throw failed(i, k, r.where(), r.result.error);
         raw(i * window_seeds + k) = r.result.porosity;
+        // The substrate's rise: the next like layer, on the deposit this run left.
+        if (points[i].commands.substrate == Substrate::rough_floor && k < rise_seeds) {
+          const WindowResult second = run(like_layer(points[i].commands, 1));
+          if (second.error != PredictError::none || second.bins == 0)
+            throw failed(i, k, " (the like layer laid on it)", second.error);
+          rise.push_back(second.porosity - r.result.porosity);
+        }
       }
     Eigen::MatrixXd B(rows, 2);
     B.col(0).setOnes();
@@ -109,6 +114,7 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
     if (mean_sd < best) {
       best = mean_sd;
       best_raw = raw;
+      best_rise = rise;
       cal.silica_rolling_friction = mu_r;
       cal.window_offset = ab(0);
       cal.window_scale = ab(1);
@@ -137,14 +143,40 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
     m.residual_sd = residual_sd(y_means - B * ab, 2);
   }
   cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
+
+  // The fitted tier's substrate offset: the window's mean raw rise, in engine porosity by the
+  // slope of the map for the mean of the most runs. One run's map is flattened by that run's
+  // scatter (regression dilution: 0.815 in the shipped calibration, 1.12 for 8-run means), and
+  // the rise is a difference of expected values, so the least diluted slope is the right one.
+  double rise_mean = 0;
+  for (double d : best_rise) rise_mean += d;
+  if (!best_rise.empty()) rise_mean /= double(best_rise.size());
+  cal.fitted_previous_layer_offset = cal.map_for(cal.usable_runs(kMaxWindowRuns)).scale * rise_mean;
+
+  // The fast tier: ordinary least squares on the basis (QR, for conditioning), a point on a
+  // previous layer taken less the substrate offset the tier will add back.
+  Eigen::MatrixXd A(n, kFitTerms);
+  Eigen::VectorXd y_fitted(n), substrate(n);
+  for (int i = 0; i < n; ++i) {
+    const auto phi = fit_basis(points[i].commands);
+    for (int k = 0; k < kFitTerms; ++k) A(i, k) = phi[k];
+    substrate(i) =
+        points[i].commands.substrate == Substrate::previous_layer ? cal.fitted_previous_layer_offset : 0.0;
+    y_fitted(i) = points[i].porosity - substrate(i);
+  }
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y_fitted);
+  for (int k = 0; k < kFitTerms; ++k) cal.fitted_coefficients[k] = c(k);
+  cal.fitted_residual_sd = residual_sd(y_fitted - A * c, kFitTerms);
+
   if (report) {
+    report->substrate_rise_raw = best_rise;
     report->window_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (int i = 0; i < n; ++i) {
       const Eigen::VectorXd runs = best_raw.segment(i * window_seeds, window_seeds);
       report->window_raw_runs.emplace_back(runs.data(), runs.data() + runs.size());
       report->window_raw.push_back(runs.mean());
       report->window_mapped.push_back(cal.map_window(runs.mean()));
-      report->fitted.push_back(A.row(i).dot(c));
+      report->fitted.push_back(A.row(i).dot(c) + substrate(i));
     }
   }
   return cal;

@@ -29,6 +29,9 @@ struct CalibrationFitReport {
   // mean mapped, and the fitted tier.
   std::vector<std::vector<double>> window_raw_runs;
   std::vector<double> window_raw, window_mapped, fitted;
+  // At the chosen rolling friction, per first-layer point and seed (up to kSubstrateRiseSeeds):
+  // the raw porosity of the next like layer less that of the first.
+  std::vector<double> substrate_rise_raw;
   double window_seconds = 0;  // wall time of all window runs
 };
 
@@ -65,6 +68,11 @@ PointWindowRun run_point_window(const LayerCommands& point, Run&& run) {
   return r;
 }
 
+// Window seeds per point that also lay a second like layer, for the fitted tier's substrate
+// offset (Calibration::fitted_previous_layer_offset). 8 x 13 grid points give the mean rise to
+// about 0.2 pp (one rise scatters 2.4 pp in the shipped calibration); more seeds would only lengthen the calibration.
+inline constexpr int kSubstrateRiseSeeds = 8;
+
 // The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The
 // predictor answers with settings.seed alone.
 WindowSettings window_seed_settings(const WindowSettings& settings, int k);
@@ -77,10 +85,15 @@ WindowSettings window_seed_settings(const WindowSettings& settings, int k);
 // real-time answer is one run of one seed, so the single-run map is the one that is best for
 // one run, and its residual sd is one run's error; more seeds only make the fit itself less
 // noisy. With window_seeds >= 2K it also fits
-// the map for the mean of K runs (Calibration::mean_maps, K up to kMaxWindowRuns). Throws std::invalid_argument for fewer
+// the map for the mean of K runs (Calibration::mean_maps, K up to kMaxWindowRuns). On its first
+// kSubstrateRiseSeeds seeds, each first-layer point also lays the next like layer: the mean rise,
+// by the slope of the map for the most runs, is the fitted tier's substrate offset, and the
+// tier's least squares takes previous-layer points less it (substrate_rise_seeds 0: no second
+// layers, offset 0, for a caller that only wants the window map). Throws std::invalid_argument for fewer
 // points than fit terms or fewer than one seed, or a window error (the point is named).
 Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const WindowSettings& settings,
                             const SandAndMachine& sand, const std::vector<double>& rolling_candidates,
-                            CalibrationFitReport* report = nullptr, int window_seeds = 1);
+                            CalibrationFitReport* report = nullptr, int window_seeds = 1,
+                            int substrate_rise_seeds = kSubstrateRiseSeeds);
 
 }  // namespace recoat::firmware

@@ -86,8 +86,12 @@ Prediction RealtimePredictor::predict_fitted(const LayerCommands& c) const {
     return p;
   }
   const auto phi = fit_basis(c);
+  // A layer on a previous layer lies looser than one on the floor (calibration.hpp), by the
+  // commands alone: a layer the controller calls previous_layer is one, laid here or not.
+  const double substrate =
+      c.substrate == Substrate::previous_layer ? calibration_.fitted_previous_layer_offset : 0.0;
   // The same fit per segment for the profile; the layer's value from the weighted basis.
-  double porosity = 0;
+  double porosity = substrate;
   for (int k = 0; k < kFitTerms; ++k) porosity += calibration_.fitted_coefficients[k] * phi[k];
   std::array<double, kMaxSegments> seg{};
   for (int s = 0; s < c.segment_count; ++s) {
@@ -95,6 +99,7 @@ Prediction RealtimePredictor::predict_fitted(const LayerCommands& c) const {
     one.segment_count = 1;
     one.segments[0] = c.segments[s];
     const auto ps = fit_basis(one);
+    seg[s] = substrate;
     for (int k = 0; k < kFitTerms; ++k) seg[s] += calibration_.fitted_coefficients[k] * ps[k];
   }
   p.porosity = std::clamp(porosity, 0.0, 1.0);

@@ -196,6 +196,7 @@ void write_calibration_file(const std::string& path, const CalibrationRecord& re
         {"fitted_coefficients", coefficients},
         {"fitted_basis", "1, v/160, (v/160)^2, Gamma, h/0.28, silica_mass_fraction"},
         {"fitted_residual_sd", number(c.fitted_residual_sd)},
+        {"fitted_previous_layer_offset", number(c.fitted_previous_layer_offset)},
         {"silica_rolling_friction", number(c.silica_rolling_friction)},
         {"window_offset", number(c.window_offset)},
         {"window_scale", number(c.window_scale)},
@@ -311,6 +312,7 @@ CalibrationRecord read_calibration_file(const std::string& path, const firmware:
     c.fitted_coefficients[i] = v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
   }
   c.fitted_residual_sd = r.real(cj, "fitted_residual_sd", cp);
+  c.fitted_previous_layer_offset = r.real(cj, "fitted_previous_layer_offset", cp);
   c.silica_rolling_friction = r.real(cj, "silica_rolling_friction", cp);
   c.window_offset = r.real(cj, "window_offset", cp);
   c.window_scale = r.real(cj, "window_scale", cp);

@@ -10,6 +10,27 @@
 
 using namespace recoat::firmware;
 
+namespace {
+// A small design on first layers: the grid's corners and thickness ends, then the centre
+// (repeated past 7 points), 3 mm passes, made-up engine values (the fit's mechanics are tested,
+// not its accuracy).
+std::vector<CalibrationPoint> small_design(int n) {
+  const double speeds[] = {120, 200, 120, 200, 160, 160};
+  const double fractions[] = {0.1, 0.1, 0.5, 0.5, 0.3, 0.3};
+  const double thicknesses[] = {0.28, 0.28, 0.28, 0.28, 0.22, 0.34};
+  std::vector<CalibrationPoint> points;
+  for (int i = 0; i < n; ++i) {
+    CalibrationPoint p;
+    p.commands.segments[0] = {3.0, i < 6 ? speeds[i] : 160.0, 100.0, 0.05};
+    p.commands.silica_mass_fraction = i < 6 ? fractions[i] : 0.3;
+    p.commands.thickness_mm = i < 6 ? thicknesses[i] : 0.28;
+    p.porosity = 0.80 + 0.01 * i;
+    points.push_back(p);
+  }
+  return points;
+}
+}  // namespace
+
 TEST_CASE("A first layer stands on nothing the window must lay", "[calibration]") {
   LayerCommands c;
   CHECK(layers_beneath(c).empty());
@@ -47,18 +68,7 @@ TEST_CASE("The fit measures a previous-layer point on the deposit of the layer b
   WindowSettings settings;
   settings.measure_mm = 1.0;
   const SandAndMachine sand;
-  std::vector<CalibrationPoint> points;
-  const double speeds[] = {120, 200, 120, 200, 160, 160, 160};
-  const double fractions[] = {0.1, 0.1, 0.5, 0.5, 0.3, 0.3, 0.3};
-  const double thicknesses[] = {0.28, 0.28, 0.28, 0.28, 0.22, 0.34, 0.28};
-  for (int i = 0; i < 7; ++i) {
-    CalibrationPoint p;
-    p.commands.segments[0] = {3.0, speeds[i], 100.0, 0.05};
-    p.commands.silica_mass_fraction = fractions[i];
-    p.commands.thickness_mm = thicknesses[i];
-    p.porosity = 0.80 + 0.01 * i;
-    points.push_back(p);
-  }
+  std::vector<CalibrationPoint> points = small_design(7);
   points[6].commands.layer = 1;
   points[6].commands.substrate = Substrate::previous_layer;
   CalibrationFitReport report;
@@ -76,4 +86,68 @@ TEST_CASE("The fit measures a previous-layer point on the deposit of the layer b
   REQUIRE(second.error == PredictError::none);
   CHECK(report.window_raw[6] == second.porosity);
   CHECK(report.window_raw[6] != first.porosity);
+}
+
+TEST_CASE("The fitted tier's substrate offset is the window's rise to the next like layer, by the map's slope",
+          "[calibration]") {
+  // Seven first-layer points, two seeds (one-run map only: no K-run map with fewer than 4). Each
+  // (point, seed) run also lays the next like layer on its deposit; the offset is the mean of
+  // those rises times one run's map scale, and the rise of point 0, seed 0 is that of laying
+  // the two layers by hand.
+  WindowSettings settings;
+  settings.measure_mm = 1.0;
+  const SandAndMachine sand;
+  std::vector<CalibrationPoint> points = small_design(7);
+  CalibrationFitReport report;
+  const Calibration cal = fit_calibration(points, settings, sand, {0.15}, &report, 2);
+  REQUIRE(report.substrate_rise_raw.size() == 14);
+  double mean_rise = 0;
+  for (double d : report.substrate_rise_raw) mean_rise += d / 14.0;
+  REQUIRE(cal.usable_runs(kMaxWindowRuns) == 1);
+  CHECK(cal.fitted_previous_layer_offset == Approx(cal.window_scale * mean_rise).epsilon(1e-12));
+  CHECK(cal.fitted_previous_layer_offset != 0.0);
+
+  WindowDem by_hand(sand, window_seed_settings(settings, 0));
+  const auto never = std::chrono::steady_clock::time_point::max();
+  const WindowResult first = by_hand.run(points[0].commands, 0.15, never);
+  const WindowResult second = by_hand.run(like_layer(points[0].commands, 1), 0.15, never);
+  REQUIRE(first.error == PredictError::none);
+  REQUIRE(second.error == PredictError::none);
+  CHECK(report.substrate_rise_raw[0] == second.porosity - first.porosity);
+
+  // The predictor's fitted tier adds it on a previous layer, and the report's fitted values
+  // for these first layers do not.
+  RealtimePredictor predictor(settings, cal, sand);
+  const double on_floor = predictor.predict_fitted(points[4].commands).porosity;
+  CHECK(on_floor == Approx(report.fitted[4]).epsilon(1e-12));
+  CHECK(predictor.predict_fitted(like_layer(points[4].commands, 1)).porosity ==
+        Approx(on_floor + cal.fitted_previous_layer_offset).epsilon(1e-12));
+}
+
+TEST_CASE("A previous-layer point enters the fitted tier's least squares less the substrate offset",
+          "[calibration]") {
+  // Point 7 is point 6's commands on a previous layer. Taken less the offset it is a first layer
+  // of point 6's commands with a value lower by the offset, so the fitted tier must be the one
+  // fitted with such a copy of point 6 in its place (whose own offset does not matter: it has
+  // no point on a previous layer).
+  WindowSettings settings;
+  settings.measure_mm = 1.0;
+  const SandAndMachine sand;
+  std::vector<CalibrationPoint> on_layer = small_design(8);
+  on_layer[7].commands = like_layer(on_layer[6].commands, 1);
+  on_layer[7].porosity = on_layer[6].porosity + 0.05;
+  CalibrationFitReport report;
+  const Calibration with_layer = fit_calibration(on_layer, settings, sand, {0.15}, &report, 1);
+  CHECK(report.substrate_rise_raw.size() == 7);  // the first layers only
+  const double offset = with_layer.fitted_previous_layer_offset;
+  CHECK(offset != 0.0);
+
+  std::vector<CalibrationPoint> copy = on_layer;
+  copy[7].commands = on_layer[6].commands;
+  copy[7].porosity = on_layer[7].porosity - offset;
+  const Calibration plain = fit_calibration(copy, settings, sand, {0.15}, nullptr, 1);
+  for (int k = 0; k < kFitTerms; ++k)
+    CHECK(with_layer.fitted_coefficients[k] == Approx(plain.fitted_coefficients[k]).margin(1e-9));
+  CHECK(with_layer.fitted_residual_sd == Approx(plain.fitted_residual_sd).margin(1e-9));
+  CHECK(report.fitted[7] - report.fitted[6] == Approx(offset).margin(1e-12));
 }

@@ -53,6 +53,29 @@ TEST_CASE("A deadline too short for the window gives the fitted tier, flagged", 
   REQUIRE(r.porosity == Approx(0.70 + 0.02 + 0.01 * gamma - 0.01 * 0.3).epsilon(1e-12));
 }
 
+TEST_CASE("The fitted tier answers a layer on a previous layer with the calibration's substrate offset",
+          "[realtime]") {
+  Calibration cal = simple_calibration();
+  cal.fitted_previous_layer_offset = 0.04;
+  RealtimePredictor p(quick_settings(), cal);
+  LayerCommands floor;
+  floor.segment_count = 2;
+  floor.segments[1] = {60.0, 200.0, 0.0, 0.0};
+  const Prediction on_floor = p.predict_fitted(floor);
+  const Prediction on_layer = p.predict_fitted(like_layer(floor, 5));
+  REQUIRE(on_floor.fidelity == Fidelity::fitted);
+  REQUIRE(on_layer.fidelity == Fidelity::fitted);
+  CHECK(on_layer.porosity == Approx(on_floor.porosity + 0.04).epsilon(1e-12));
+  // The profile too: every cell carries the substrate, not only the layer's mean.
+  REQUIRE(on_layer.profile_cells == on_floor.profile_cells);
+  for (int i = 0; i < on_floor.profile_cells; ++i)
+    CHECK(on_layer.profile[i] == Approx(on_floor.profile[i] + 0.04).epsilon(1e-12));
+  // A later layer number on the rough floor is still a first layer.
+  LayerCommands later = floor;
+  later.layer = 5;
+  CHECK(p.predict_fitted(later).porosity == on_floor.porosity);
+}
+
 TEST_CASE("Without a calibration and without time there is no answer, and it says why", "[realtime]") {
   RealtimePredictor p(quick_settings(), Calibration{});
   LayerCommands c;

@@ -46,6 +46,17 @@ for p in j["points"] + j["validation"]:
     assert len(p["window_mapped_runs"]) == 4, p
     assert p["single_run_rms_error_pp"] >= 0
 assert j["silica_rolling_friction"] == 0.1
+# The fitted tier's substrate offset: every first-layer fit point lays a second like layer on
+# each of its first min(4, 8) seeds; the mean raw rise times the scale of the map for the most
+# runs (here 2) is the offset the file keeps.
+rise = j["window_substrate_rise_pp"]
+first = [p for p in j["points"] if p["commands"]["substrate"] == "rough_floor"]
+assert rise["runs"] == 4 * len(first), (rise, len(first))
+assert rise["sd"] > 0 and abs(rise["mean"]) < 50, rise
+assert rise["map_scale"] == j["window_mean_maps"][0]["scale"], (rise, j["window_mean_maps"])
+assert abs(j["fitted_previous_layer_offset"] - rise["mean"] / 100 * rise["map_scale"]) < 1e-12, j["fitted_previous_layer_offset"]
+cal = json.load(open(j["calibration_file"]))
+assert cal["model_version"] == 6 and cal["calibration"]["fitted_previous_layer_offset"] == j["fitted_previous_layer_offset"]
 PY
 # The map study reads this output: with K = 1 its least-squares map on the single runs is the
 # calibration's own map (the raw runs recovered through that map, refitted the same way).
@@ -69,14 +80,14 @@ assert abs(float(m2[4]) - maps[0]["validation_rms_error_pp"]) < 6e-3, (m2.groups
 assert 0 < maps[0]["residual_sd"] < 0.1, maps[0]
 PY
 # The file it wrote is this build's: predict loads it.
-"$recoat" predict --calibration "$dir/cal/calibration.json" --json | grep -q '"fidelity": "window_dem"' ||
+"$recoat" predict --calibration "$dir/cal/calibration.json" --deadline 30 --json | grep -q '"fidelity": "window_dem"' ||
   { echo "predict did not answer with the new calibration at window_dem"; exit 1; }
 
 # A calibration for other window settings: the file is tied to them, so predict loads it with
 # the same --window and refuses it without.
 "$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 1 --window measure_mm=1.0 \
   --out "$dir/cal_short" > /dev/null
-"$recoat" predict --calibration "$dir/cal_short/calibration.json" --window measure_mm=1.0 --json |
+"$recoat" predict --calibration "$dir/cal_short/calibration.json" --window measure_mm=1.0 --deadline 30 --json |
   grep -q '"fidelity": "window_dem"' || { echo "predict did not load a calibration made for its --window"; exit 1; }
 set +e
 err=$("$recoat" predict --calibration "$dir/cal_short/calibration.json" --json 2>&1); rc=$?

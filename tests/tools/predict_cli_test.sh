@@ -9,13 +9,15 @@
 set -euo pipefail
 recoat=$1
 
-out=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --json)
+# --deadline 30 where the window DEM is expected: on a loaded machine the default 1 s can send
+# the answer down the ladder (the deadline's own behaviour is checked with --deadline 0.0001).
+out=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --deadline 30 --json)
 for key in porosity porosity_sd fidelity compute_s deadline_met; do
   grep -q "\"$key\"" <<<"$out" || { echo "missing key $key in: $out"; exit 1; }
 done
 grep -q '"fidelity": "window_dem"' <<<"$out" || { echo "expected the window DEM: $out"; exit 1; }
 p1=$(grep '"porosity":' <<<"$out")
-p2=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --json | grep '"porosity":')
+p2=$("$recoat" predict --speed 160 --mix 3:7 --thickness 0.28 --deadline 30 --json | grep '"porosity":')
 [ "$p1" = "$p2" ] || { echo "not deterministic: $p1 vs $p2"; exit 1; }
 
 # --window-runs: the shipped calibration has maps for K-run means, so with time enough K runs

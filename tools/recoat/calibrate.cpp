@@ -315,6 +315,19 @@ json row_json(const Row& r) {
           {"fitted_error_pp", 100.0 * (r.fitted - pt.porosity)}};
 }
 
+// The window's substrate rise (raw, the next like layer less the first), over its runs, in pp.
+struct RiseSummary {
+  int runs = 0;
+  double mean_pp = NAN, sd_pp = NAN;
+};
+RiseSummary summarize_rise(const std::vector<double>& rise) {
+  RiseSummary r;
+  r.runs = int(rise.size());
+  if (!rise.empty()) r.mean_pp = 100.0 * sim::mean(rise);
+  if (rise.size() > 1) r.sd_pp = 100.0 * sim::sample_standard_deviation(rise);
+  return r;
+}
+
 enum class Answer { window_single_run, window_seed_mean, fitted };
 
 // The rms error over the rows, pp: of one window run (over every point and seed), of the
@@ -488,6 +501,12 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["window_offset"] = cal.window_offset;
   j["window_scale"] = cal.window_scale;
   j["fitted_coefficients"] = cal.fitted_coefficients;
+  j["fitted_previous_layer_offset"] = cal.fitted_previous_layer_offset;
+  const RiseSummary rise = summarize_rise(report.substrate_rise_raw);
+  j["window_substrate_rise_pp"] = {{"runs", rise.runs},
+                                   {"mean", finite_or_null(rise.mean_pp)},
+                                   {"sd", finite_or_null(rise.sd_pp)},
+                                   {"map_scale", cal.map_for(cal.usable_runs(firmware::kMaxWindowRuns)).scale}};
   j["rolling_candidates"] = json::array();
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
     j["rolling_candidates"].push_back({{"silica_rolling_friction", report.rolling_candidates[i]},
@@ -538,7 +557,11 @@ int run_calibrate(const CalibrateOptions& opt) {
               "%.2f / %.2f; the window's own error with it taken out: grid %.2f, held out %.2f\n",
               grid_noise.engine_pp, grid_noise.window_pp, held_noise.engine_pp, held_noise.window_pp,
               grid_noise.window_corrected_pp, held_noise.window_corrected_pp);
-  std::printf("fitted tier residual sd %.4f\n", cal.fitted_residual_sd);
+  std::printf("fitted tier residual sd %.4f; on a previous layer it adds %.2f pp (the window's raw rise to the next "
+              "like layer %.2f +- %.2f pp over %d runs, sd %.2f, times the %d-run map's scale %.3f)\n",
+              cal.fitted_residual_sd, 100.0 * cal.fitted_previous_layer_offset, rise.mean_pp,
+              rise.runs > 0 ? rise.sd_pp / std::sqrt(double(rise.runs)) : NAN, rise.runs, rise.sd_pp,
+              cal.usable_runs(firmware::kMaxWindowRuns), cal.map_for(cal.usable_runs(firmware::kMaxWindowRuns)).scale);
   for (const auto& m : cal.mean_maps)
     if (m.runs > 0)
       std::printf("mean of %d window runs: full = %.4f + %.4f x mean, residual sd %.4f; rms error grid %.2f, held out %.2f pp\n",

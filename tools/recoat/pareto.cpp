@@ -200,9 +200,10 @@ void add_pareto_command(CLI::App& app) {
         info << v.name << ": fitting its map on " << fit_points.size() << " points x " << window_seeds
              << " window seeds ...\n";
         firmware::Calibration cal = firmware::fit_calibration(fit_points, v.settings, firmware::SandAndMachine{},
-                                                              {rolling}, nullptr, window_seeds);
+                                                              {rolling}, nullptr, window_seeds, 0);
         cal.fitted_coefficients = record.calibration.fitted_coefficients;
         cal.fitted_residual_sd = record.calibration.fitted_residual_sd;
+        cal.fitted_previous_layer_offset = record.calibration.fitted_previous_layer_offset;
         double sum_p = 0, sum_s = 0, sum_e2 = 0;
         for (int k = 0; k < window_seeds; ++k) {
           firmware::RealtimePredictor rt(firmware::window_seed_settings(v.settings, k), cal);

@@ -104,7 +104,7 @@ void add_predict_command(CLI::App& app) {
           j["layers"] = layers;
         } else if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
           // The layer below is this predictor's own: lay it first with the same commands (the
-          // fitted tier has no substrate, so it needs none).
+          // fitted tier needs none: it adds the calibration's substrate offset to the commands).
           firmware::LayerCommands below = c;
           below.substrate = firmware::Substrate::rough_floor;
           const firmware::Prediction laid = rt.predict(below, 1e9);

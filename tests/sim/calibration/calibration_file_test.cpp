@@ -42,6 +42,7 @@ CalibrationRecord sample_record() {
   c.valid = true;
   c.fitted_coefficients = {0.8123456789012345, -1.0 / 7.0, 4.9e-324, -0.0, 1e300, 2.0 / 3.0};
   c.fitted_residual_sd = std::sqrt(2.0) / 100;
+  c.fitted_previous_layer_offset = 0.0417 + 1e-17;
   c.silica_rolling_friction = 0.15;
   c.window_offset = -0.123456789012345678;
   c.window_scale = 1.0 + 1e-15;
@@ -114,6 +115,7 @@ TEST_CASE("A calibration file reads back every number to the bit", "[calibration
   for (std::size_t k = 0; k < a.fitted_coefficients.size(); ++k)
     CHECK(same_bits(b.fitted_coefficients[k], a.fitted_coefficients[k]));
   CHECK(same_bits(b.fitted_residual_sd, a.fitted_residual_sd));
+  CHECK(same_bits(b.fitted_previous_layer_offset, a.fitted_previous_layer_offset));
   CHECK(same_bits(b.silica_rolling_friction, a.silica_rolling_friction));
   CHECK(same_bits(b.window_offset, a.window_offset));
   CHECK(same_bits(b.window_scale, a.window_scale));
@@ -261,6 +263,11 @@ TEST_CASE("A truncated or damaged calibration file is refused, saying what is wr
   write_text(path, text);
   edit_json(path, [](nlohmann::json& j) { j["calibration"].erase("window_scale"); });
   CHECK_THAT(refusal(path, in.settings), Catch::Contains("missing key 'calibration.window_scale'"));
+
+  // A model version 5 file has no substrate offset; a version 6 one without it is damaged.
+  write_text(path, text);
+  edit_json(path, [](nlohmann::json& j) { j["calibration"].erase("fitted_previous_layer_offset"); });
+  CHECK_THAT(refusal(path, in.settings), Catch::Contains("missing key 'calibration.fitted_previous_layer_offset'"));
 
   write_text(path, text);
   edit_json(path, [](nlohmann::json& j) { j["points"][1]["commands"]["segments"][0]["speed_mm_s"] = "fast"; });
