@@ -29,6 +29,29 @@ std::vector<CalibrationPoint> small_design(int n) {
   }
   return points;
 }
+
+// The fits here run a short window (1 mm measured: seconds, not minutes).
+WindowSettings short_window() {
+  WindowSettings s;
+  s.measure_mm = 1.0;
+  return s;
+}
+
+// Two like layers of `commands` laid by hand in one fresh window of seed 0 (the fit's first
+// seed): the first on the rough floor, the second on it.
+struct TwoLayers {
+  WindowResult first, second;
+};
+TwoLayers two_layers_by_hand(const LayerCommands& commands) {
+  WindowDem window(SandAndMachine{}, window_seed_settings(short_window(), 0));
+  const auto never = std::chrono::steady_clock::time_point::max();
+  TwoLayers t;
+  t.first = window.run(like_layer(commands, 0), 0.15, never);
+  t.second = window.run(like_layer(commands, 1), 0.15, never);
+  REQUIRE(t.first.error == PredictError::none);
+  REQUIRE(t.second.error == PredictError::none);
+  return t;
+}
 }  // namespace
 
 TEST_CASE("A first layer stands on nothing the window must lay", "[calibration]") {
@@ -65,8 +88,7 @@ TEST_CASE("The fit measures a previous-layer point on the deposit of the layer b
   // window value the report gives for it must be that of a window which laid layer 0 first:
   // the same bits as laying the two layers by hand, and not those of the same commands on the
   // floor (a layer on a layer is looser: docs/accuracy.md, "Pooling like layers").
-  WindowSettings settings;
-  settings.measure_mm = 1.0;
+  const WindowSettings settings = short_window();
   const SandAndMachine sand;
   std::vector<CalibrationPoint> points = small_design(7);
   points[6].commands.layer = 1;
@@ -75,17 +97,9 @@ TEST_CASE("The fit measures a previous-layer point on the deposit of the layer b
   fit_calibration(points, settings, sand, {0.15}, &report, 1);
   REQUIRE(report.window_raw.size() == 7);
 
-  WindowDem by_hand(sand, window_seed_settings(settings, 0));
-  const auto never = std::chrono::steady_clock::time_point::max();
-  LayerCommands floor = points[6].commands;
-  floor.layer = 0;
-  floor.substrate = Substrate::rough_floor;
-  const WindowResult first = by_hand.run(floor, 0.15, never);
-  const WindowResult second = by_hand.run(points[6].commands, 0.15, never);
-  REQUIRE(first.error == PredictError::none);
-  REQUIRE(second.error == PredictError::none);
-  CHECK(report.window_raw[6] == second.porosity);
-  CHECK(report.window_raw[6] != first.porosity);
+  const TwoLayers by_hand = two_layers_by_hand(points[6].commands);
+  CHECK(report.window_raw[6] == by_hand.second.porosity);
+  CHECK(report.window_raw[6] != by_hand.first.porosity);
 }
 
 TEST_CASE("The fitted tier's substrate offset is the window's rise to the next like layer, by the map's slope",
@@ -94,8 +108,7 @@ TEST_CASE("The fitted tier's substrate offset is the window's rise to the next l
   // (point, seed) run also lays the next like layer on its deposit; the offset is the mean of
   // those rises times one run's map scale, and the rise of point 0, seed 0 is that of laying
   // the two layers by hand.
-  WindowSettings settings;
-  settings.measure_mm = 1.0;
+  const WindowSettings settings = short_window();
   const SandAndMachine sand;
   std::vector<CalibrationPoint> points = small_design(7);
   CalibrationFitReport report;
@@ -107,13 +120,8 @@ TEST_CASE("The fitted tier's substrate offset is the window's rise to the next l
   CHECK(cal.fitted_previous_layer_offset == Approx(cal.window_scale * mean_rise).epsilon(1e-12));
   CHECK(cal.fitted_previous_layer_offset != 0.0);
 
-  WindowDem by_hand(sand, window_seed_settings(settings, 0));
-  const auto never = std::chrono::steady_clock::time_point::max();
-  const WindowResult first = by_hand.run(points[0].commands, 0.15, never);
-  const WindowResult second = by_hand.run(like_layer(points[0].commands, 1), 0.15, never);
-  REQUIRE(first.error == PredictError::none);
-  REQUIRE(second.error == PredictError::none);
-  CHECK(report.substrate_rise_raw[0] == second.porosity - first.porosity);
+  const TwoLayers by_hand = two_layers_by_hand(points[0].commands);
+  CHECK(report.substrate_rise_raw[0] == by_hand.second.porosity - by_hand.first.porosity);
 
   // The predictor's fitted tier adds it on a previous layer, and the report's fitted values
   // for these first layers do not.
@@ -130,8 +138,7 @@ TEST_CASE("A previous-layer point enters the fitted tier's least squares less th
   // of point 6's commands with a value lower by the offset, so the fitted tier must be the one
   // fitted with such a copy of point 6 in its place (whose own offset does not matter: it has
   // no point on a previous layer).
-  WindowSettings settings;
-  settings.measure_mm = 1.0;
+  const WindowSettings settings = short_window();
   const SandAndMachine sand;
   std::vector<CalibrationPoint> on_layer = small_design(8);
   on_layer[7].commands = like_layer(on_layer[6].commands, 1);
