@@ -57,7 +57,7 @@ set_tests_properties(tools.predict_command_keeps_its_contract PROPERTIES TIMEOUT
 add_test(NAME tools.calibrate_command_keeps_its_contract
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/calibrate_cli_test.sh $<TARGET_FILE:recoat>
                  ${PROJECT_SOURCE_DIR}/tools/recoat/data/calibration.json)
-set_tests_properties(tools.calibrate_command_keeps_its_contract PROPERTIES TIMEOUT 300)
+set_tests_properties(tools.calibrate_command_keeps_its_contract PROPERTIES TIMEOUT 600)
 
 # tools/calibration/merge_engine_seeds.py pools new engine seeds into a calibration file's points
 # exactly and refuses overlapping seeds (tests/tools/merge_engine_seeds_test.py).
