@@ -146,12 +146,14 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
 
   // The fitted tier's substrate offset: the window's mean raw rise, in engine porosity by the
   // slope of the map for the mean of the most runs. One run's map is flattened by that run's
-  // scatter (regression dilution: 0.815 in the shipped calibration, 1.12 for 8-run means), and
-  // the rise is a difference of expected values, so the least diluted slope is the right one.
+  // scatter (regression dilution: 0.70 against 0.93 for 8-run means in the calibration of
+  // 2026-12-20 20:09), and the rise is a difference of expected values, so the least diluted
+  // slope is the right one.
   double rise_mean = 0;
   for (double d : best_rise) rise_mean += d;
   if (!best_rise.empty()) rise_mean /= double(best_rise.size());
-  cal.fitted_previous_layer_offset = cal.map_for(cal.usable_runs(kMaxWindowRuns)).scale * rise_mean;
+  const double rise_scale = cal.map_for(cal.usable_runs(kMaxWindowRuns)).scale;
+  cal.fitted_previous_layer_offset = rise_scale * rise_mean;
 
   // The fast tier: ordinary least squares on the basis (QR, for conditioning), a point on a
   // previous layer taken less the substrate offset the tier will add back.
@@ -170,6 +172,7 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
 
   if (report) {
     report->substrate_rise_raw = best_rise;
+    report->substrate_rise_map_scale = rise_scale;
     report->window_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (int i = 0; i < n; ++i) {
       const Eigen::VectorXd runs = best_raw.segment(i * window_seeds, window_seeds);

@@ -32,6 +32,8 @@ struct CalibrationFitReport {
   // At the chosen rolling friction, per first-layer point and seed (up to kSubstrateRiseSeeds):
   // the raw porosity of the next like layer less that of the first.
   std::vector<double> substrate_rise_raw;
+  // The map scale that turned their mean into the offset (that of the map for the most runs).
+  double substrate_rise_map_scale = 0;
   double window_seconds = 0;  // wall time of all window runs
 };
 
@@ -70,7 +72,9 @@ PointWindowRun run_point_window(const LayerCommands& point, Run&& run) {
 
 // Window seeds per point that also lay a second like layer, for the fitted tier's substrate
 // offset (Calibration::fitted_previous_layer_offset). 8 x 13 grid points give the mean rise to
-// about 0.2 pp (one rise scatters 2.4 pp in the shipped calibration); more seeds would only lengthen the calibration.
+// about 0.25 pp
+// (one rise scatters 2.4-2.8 pp: the calibrations of 2026-12-20); more seeds would only lengthen
+// the calibration.
 inline constexpr int kSubstrateRiseSeeds = 8;
 
 // The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The

@@ -506,7 +506,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   j["window_substrate_rise_pp"] = {{"runs", rise.runs},
                                    {"mean", finite_or_null(rise.mean_pp)},
                                    {"sd", finite_or_null(rise.sd_pp)},
-                                   {"map_scale", cal.map_for(cal.usable_runs(firmware::kMaxWindowRuns)).scale}};
+                                   {"map_scale", report.substrate_rise_map_scale}};
   j["rolling_candidates"] = json::array();
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
     j["rolling_candidates"].push_back({{"silica_rolling_friction", report.rolling_candidates[i]},
@@ -558,10 +558,10 @@ int run_calibrate(const CalibrateOptions& opt) {
               grid_noise.engine_pp, grid_noise.window_pp, held_noise.engine_pp, held_noise.window_pp,
               grid_noise.window_corrected_pp, held_noise.window_corrected_pp);
   std::printf("fitted tier residual sd %.4f; on a previous layer it adds %.2f pp (the window's raw rise to the next "
-              "like layer %.2f +- %.2f pp over %d runs, sd %.2f, times the %d-run map's scale %.3f)\n",
+              "like layer %.2f +- %.2f pp over %d runs, sd %.2f, times the map scale %.3f)\n",
               cal.fitted_residual_sd, 100.0 * cal.fitted_previous_layer_offset, rise.mean_pp,
               rise.runs > 0 ? rise.sd_pp / std::sqrt(double(rise.runs)) : NAN, rise.runs, rise.sd_pp,
-              cal.usable_runs(firmware::kMaxWindowRuns), cal.map_for(cal.usable_runs(firmware::kMaxWindowRuns)).scale);
+              report.substrate_rise_map_scale);
   for (const auto& m : cal.mean_maps)
     if (m.runs > 0)
       std::printf("mean of %d window runs: full = %.4f + %.4f x mean, residual sd %.4f; rms error grid %.2f, held out %.2f pp\n",

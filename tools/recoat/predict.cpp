@@ -105,13 +105,11 @@ void add_predict_command(CLI::App& app) {
         } else if (c.substrate == firmware::Substrate::previous_layer && opt->model == "realtime") {
           // The layer below is this predictor's own: lay it first with the same commands (the
           // fitted tier needs none: it adds the calibration's substrate offset to the commands).
-          firmware::LayerCommands below = c;
-          below.substrate = firmware::Substrate::rough_floor;
-          const firmware::Prediction laid = rt.predict(below, 1e9);
+          const firmware::Prediction laid = rt.predict(firmware::like_layer(c, 0), 1e9);
           if (laid.error != firmware::PredictError::none)
             throw std::runtime_error(std::string("laying the layer below failed: ") +
                                      firmware::predict_error_name(laid.error) + " (" + laid.message.data() + ")");
-          c.layer = 1;
+          c = firmware::like_layer(c, 1);
         }
         if (opt->layers > 1) {
           // answered above
