@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +22,41 @@ double residual_sd(const Eigen::VectorXd& residual, int parameters) {
   return dof > 0 ? std::sqrt(residual.squaredNorm() / dof) : 0.0;
 }
 
+
 }  // namespace
+
+// A fixed generator (std::mt19937_64, specified by the standard) keeps the shares the same on
+// every machine.
+std::vector<double> choice_bootstrap_share(const std::vector<Eigen::VectorXd>& seed_means, const Eigen::VectorXd& y,
+                                           int resamples) {
+  const int n = int(y.size()), candidates = int(seed_means.size());
+  std::vector<double> wins(std::size_t(candidates), 0.0);
+  std::mt19937_64 draw(20261220);
+  std::vector<int> pick(static_cast<std::size_t>(n));
+  Eigen::MatrixXd M(n, 2);
+  Eigen::VectorXd yb(n);
+  for (int b = 0; b < resamples; ++b) {
+    for (int& p : pick) p = int(draw() % std::uint64_t(n));
+    double best = std::numeric_limits<double>::infinity();
+    int chosen = 0;
+    for (int c = 0; c < candidates; ++c) {
+      for (int i = 0; i < n; ++i) {
+        M(i, 0) = 1;
+        M(i, 1) = seed_means[std::size_t(c)](pick[std::size_t(i)]);
+        yb(i) = y(pick[std::size_t(i)]);
+      }
+      const Eigen::VectorXd ab = M.colPivHouseholderQr().solve(yb);
+      const double sd = residual_sd(yb - M * ab, 2);
+      if (sd < best) {  // ties go to the earlier candidate, as in the fit
+        best = sd;
+        chosen = c;
+      }
+    }
+    wins[std::size_t(chosen)] += 1;
+  }
+  for (double& w : wins) w /= resamples;
+  return wins;
+}
 
 std::vector<LayerCommands> layers_beneath(const LayerCommands& point) {
   std::vector<LayerCommands> beneath;
@@ -75,6 +110,7 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
                               ", seed " + std::to_string(window_seed_settings(settings, k).seed) + " (" +
                               predict_error_name(e) + ")");
   };
+  std::vector<Eigen::VectorXd> candidate_seed_means;  // per candidate, its raw seed mean per point
   for (double mu_r : rolling_candidates) {
     Eigen::VectorXd raw(rows);
     std::vector<double> rise;
@@ -111,6 +147,7 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       report->residual_sd.push_back(sd);
       report->seed_mean_residual_sd.push_back(mean_sd);
     }
+    candidate_seed_means.push_back(M.col(1));
     if (mean_sd < best) {
       best = mean_sd;
       best_raw = raw;
@@ -121,6 +158,9 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       cal.window_residual_sd = sd;
     }
   }
+  if (report && rolling_candidates.size() > 1)
+    report->choice_bootstrap_share = choice_bootstrap_share(candidate_seed_means, y, kChoiceResamples);
+
   // Maps for K-run means (K = 2 .. kMaxWindowRuns, as far as the seeds allow): each point's
   // seeds in disjoint groups of K consecutive ones, one mean per group, least squares over
   // (point, group) against the engine. At least two groups per point, so that the map sees the

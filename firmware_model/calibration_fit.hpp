@@ -7,6 +7,8 @@
 #include "firmware_model/calibration.hpp"
 #include "firmware_model/window_dem.hpp"
 
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -20,11 +22,19 @@ struct CalibrationPoint {
   int seeds = 1;
 };
 
+// Bootstrap resamples of the points for CalibrationFitReport::choice_bootstrap_share.
+inline constexpr int kChoiceResamples = 2000;
+
 struct CalibrationFitReport {
   // Per candidate silica rolling friction: the residual sd of the window map it gave.
   // Per candidate: one run's residual sd under its single-run map, and the residual sd of its
   // seed means under their own map (the choice).
   std::vector<double> rolling_candidates, residual_sd, seed_mean_residual_sd;
+  // Per candidate: the share of kChoiceResamples bootstrap resamples of the points (drawn with
+  // replacement, each candidate's seed-mean map refitted on them) in which it would have been
+  // chosen. How firmly the points decide the choice: a near-tie shows as shares split between
+  // candidates. Empty with one candidate.
+  std::vector<double> choice_bootstrap_share;
   // Per point, at the chosen rolling friction: each window seed's raw porosity, their mean, the
   // mean mapped, and the fitted tier.
   std::vector<std::vector<double>> window_raw_runs;
@@ -36,6 +46,13 @@ struct CalibrationFitReport {
   double substrate_rise_map_scale = 0;
   double window_seconds = 0;  // wall time of all window runs
 };
+
+// The choice's bootstrap (Efron & Tibshirani, An Introduction to the Bootstrap, 1993, ch. 6):
+// `resamples` times, the points are drawn with replacement, each candidate's seed means (one per
+// point, seed_means[candidate](point)) are mapped onto the engine's y by least squares, and the
+// candidate with the smallest residual sd (n - 2) is counted. Returns each candidate's share.
+std::vector<double> choice_bootstrap_share(const std::vector<Eigen::VectorXd>& seed_means, const Eigen::VectorXd& y,
+                                           int resamples);
 
 // The layers a point stands on, to run before it (oldest first): none for a first layer; for a
 // point of layer K > 0 on previous_layer, layers 0 .. K - 1 of the same commands, layer 0 on the

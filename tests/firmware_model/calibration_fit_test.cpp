@@ -114,6 +114,7 @@ TEST_CASE("The fitted tier's substrate offset is the window's rise to the next l
   CalibrationFitReport report;
   const Calibration cal = fit_calibration(points, settings, sand, {0.15}, &report, 2);
   REQUIRE(report.substrate_rise_raw.size() == 14);
+  CHECK(report.choice_bootstrap_share.empty());  // one candidate: nothing to choose
   double mean_rise = 0;
   for (double d : report.substrate_rise_raw) mean_rise += d / 14.0;
   REQUIRE(cal.usable_runs(kMaxWindowRuns) == 1);
@@ -157,4 +158,32 @@ TEST_CASE("A previous-layer point enters the fitted tier's least squares less th
     CHECK(with_layer.fitted_coefficients[k] == Approx(plain.fitted_coefficients[k]).margin(1e-9));
   CHECK(with_layer.fitted_residual_sd == Approx(plain.fitted_residual_sd).margin(1e-9));
   CHECK(report.fitted[7] - report.fitted[6] == Approx(offset).margin(1e-12));
+}
+
+TEST_CASE("The choice's bootstrap counts, over resamples of the points, which candidate the rule picks",
+          "[calibration]") {
+  // Thirteen points. Candidate 1's seed means are an exact linear function of the engine's
+  // values, so every resample with three or more distinct points (all but about 1e-9 of them)
+  // fits it with no residual and picks it; candidate 0 scatters about a line.
+  const int n = 13;
+  Eigen::VectorXd y(n), exact(n), scattered(n), scattered_too(n);
+  for (int i = 0; i < n; ++i) {
+    y(i) = 0.78 + 0.007 * i;
+    exact(i) = 0.5 + 0.8 * y(i);
+    scattered(i) = exact(i) + ((i * 7) % 5 - 2) * 0.004;
+    scattered_too(i) = exact(i) + ((i * 3) % 5 - 2) * 0.004;
+  }
+  const std::vector<double> sure = choice_bootstrap_share({scattered, exact}, y, 500);
+  REQUIRE(sure.size() == 2);
+  CHECK(sure[0] == 0.0);
+  CHECK(sure[1] == 1.0);
+
+  // Two candidates that scatter as much as each other, differently: the resamples split
+  // between them, the shares sum to 1, and the same call gives the same shares.
+  const std::vector<double> split = choice_bootstrap_share({scattered, scattered_too}, y, 500);
+  REQUIRE(split.size() == 2);
+  CHECK(split[0] > 0.05);
+  CHECK(split[1] > 0.05);
+  CHECK(split[0] + split[1] == Approx(1.0).epsilon(1e-12));
+  CHECK(choice_bootstrap_share({scattered, scattered_too}, y, 500) == split);
 }

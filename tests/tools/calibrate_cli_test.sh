@@ -46,6 +46,7 @@ for p in j["points"] + j["validation"]:
     assert len(p["window_mapped_runs"]) == 4, p
     assert p["single_run_rms_error_pp"] >= 0
 assert j["silica_rolling_friction"] == 0.1
+assert j["rolling_candidates"][0]["choice_bootstrap_share"] is None  # one candidate, no choice
 # The fitted tier's substrate offset: every first-layer fit point lays a second like layer on
 # each of its first min(4, 8) seeds; the mean raw rise times the scale of the map for the most
 # runs (here 2) is the offset the file keeps.
@@ -85,8 +86,15 @@ PY
 
 # A calibration for other window settings: the file is tied to them, so predict loads it with
 # the same --window and refuses it without.
-"$recoat" calibrate --points "$shipped" --rolling 0.1 --window-seeds 1 --window measure_mm=1.0 \
-  --out "$dir/cal_short" > /dev/null
+# Two candidates here (cheap: one short seed each): the choice's bootstrap shares sum to 1.
+"$recoat" calibrate --points "$shipped" --rolling 0.1,0.4 --window-seeds 1 --window measure_mm=1.0 \
+  --out "$dir/cal_short" --json > "$dir/short.json"
+python3 - "$dir/short.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))["rolling_candidates"]
+shares = [x["choice_bootstrap_share"] for x in c]
+assert len(shares) == 2 and all(0 <= s <= 1 for s in shares) and abs(sum(shares) - 1) < 1e-12, shares
+PY
 "$recoat" predict --calibration "$dir/cal_short/calibration.json" --window measure_mm=1.0 --deadline 30 --json |
   grep -q '"fidelity": "window_dem"' || { echo "predict did not load a calibration made for its --window"; exit 1; }
 set +e

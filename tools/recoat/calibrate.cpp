@@ -513,7 +513,10 @@ int run_calibrate(const CalibrateOptions& opt) {
                                        {"window_residual_sd", i < report.residual_sd.size() ? json(report.residual_sd[i]) : json(nullptr)},
                                        {"seed_mean_residual_sd", i < report.seed_mean_residual_sd.size()
                                                                      ? finite_or_null(report.seed_mean_residual_sd[i])
-                                                                     : json(nullptr)}});
+                                                                     : json(nullptr)},
+                                       {"choice_bootstrap_share", i < report.choice_bootstrap_share.size()
+                                                                      ? json(report.choice_bootstrap_share[i])
+                                                                      : json(nullptr)}});
   j["window_seeds"] = window_seeds;
   j["grid_rms_error_pp"] = rms_json(fit_rows);
   j["validation_rms_error_pp"] = rms_json(validation_rows);
@@ -542,9 +545,10 @@ int run_calibrate(const CalibrateOptions& opt) {
     print_rows("held-out points on a previous layer (the last of like layers; not fitted on)", previous_layer_rows);
   std::printf("\nsilica rolling friction %.3f (candidates:", cal.silica_rolling_friction);
   for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
-    std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f", report.rolling_candidates[i],
+    std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f, chosen in %.0f %% of resamples", report.rolling_candidates[i],
                 i < report.seed_mean_residual_sd.size() ? report.seed_mean_residual_sd[i] : NAN,
-                i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
+                i < report.residual_sd.size() ? report.residual_sd[i] : NAN,
+                i < report.choice_bootstrap_share.size() ? 100 * report.choice_bootstrap_share[i] : NAN);
   std::printf(")\nwindow map: full = %.4f + %.4f x window, residual sd %.4f\n", cal.window_offset, cal.window_scale,
               cal.window_residual_sd);
   std::printf("rms error, pp (one window run / the window's mean over %d seeds / fitted tier): "
