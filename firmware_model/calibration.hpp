@@ -34,7 +34,11 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     variance at the same cost.
 //  6: the fitted tier answers a layer on a previous layer with fitted_previous_layer_offset
 //     added (5 answered it as a first layer: 4.05 pp rms on the held-out previous-layer points).
-inline constexpr int kRealtimeModelVersion = 6;
+//  7: a softer sand (stiffness_factor 0.01, was 0.03) and a longer measured stretch (measure_mm
+//     6, was 4.5), with the Verlet skin at 0.35 of the largest diameter (was 0.25): about what a
+//     layer cost at 6, and one run 1.65 / 2.34 pp rms from the engine on the grid / held out
+//     where 6 was 1.79 / 2.68 (docs/accuracy.md, "Model version 7").
+inline constexpr int kRealtimeModelVersion = 7;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

@@ -153,10 +153,13 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   // holds fewer than three (so no pair is found twice through the wrap).
   // Verlet skin: pairs closer than r_i + r_j + skin are listed; the list is rebuilt before two
   // grains' moves can add up to the skin (list_may_miss_contact; Allen & Tildesley, Computer
-  // Simulation of Liquids, 2nd ed. 2017, §5.3). 0.25 of the largest diameter: of 0.15, 0.2,
-  // 0.25, 0.3 and 0.35 the fastest at 120-200 mm/s (docs/accuracy.md, "Paying for the
-  // settling"); the skin changes which pairs are listed, never which touch.
-  skin_m_ = 0.25 * d_max_mm * 1e-3;
+  // Simulation of Liquids, 2nd ed. 2017, §5.3). 0.35 of the largest diameter since model
+  // version 7 (0.25 before: of 0.15-0.35 the fastest with E x 0.1, docs/accuracy.md, "Paying for
+  // the settling"): with the softer sand's longer step a grain moves further a step and the list
+  // was rebuilt every 10 steps; 0.35 takes 10 % fewer instructions a layer (0.5: the same). The
+  // skin changes which pairs are listed, never which touch; the feed and the freezing run at each
+  // rebuild, so it changes the bits.
+  skin_m_ = 0.35 * d_max_mm * 1e-3;
   cell_m_ = (d_max_mm * 1e-3 + skin_m_) * 1.0001;
   width_m_ = s.width_mm * 1e-3;
   cells_x_ = int(std::floor(width_m_ / cell_m_));

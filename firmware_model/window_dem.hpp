@@ -91,14 +91,22 @@ struct WindowSettings {
   // (drop_pile_after_mm) made a layer 31 % cheaper, and 4.5 mm with it costs what 3 mm did
   // without (run time 0.99 of version 4's over the design, 8 seeds; 4 mm 0.90, 5 mm 1.11;
   // docs/accuracy.md, "Model version 5").
-  double measure_mm = 4.5;
+  // 6 mm since model version 7, when the softer sand (below) paid for it: one run 1.65 / 2.34 pp
+  // rms from the engine on the grid / held out against 1.80 / 2.55 with 4.5 mm at E x 0.01
+  // (24 window seeds a point; docs/accuracy.md, "Model version 7").
+  double measure_mm = 6.0;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
   // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 45 % fewer steps
   // (the step goes as E^-1/2), the mean overlap 0.4 % of the smaller diameter (0.2 % at 0.1),
   // under the 1 % below which a packing's bulk behaviour does not depend on the stiffness
   // (Lommen, Schott & Lodewijks, Particuology 12 (2014) 107), and the same error over the
   // design (one run: 2.41 against 2.28 pp rms on the grid, 3.33 against 3.37 held out).
-  double stiffness_factor = 0.03;
+  // 0.01 since model version 7: the step 1.73 times longer, the mean overlap about 0.8 % of the
+  // smaller diameter by Hertz's scaling (overlap ~ E^-2/3 at a given load), still under the 1 %;
+  // over the design, one run 1.80 / 2.55 pp rms on the grid / held out against 1.79 / 2.68 at
+  // 0.03, the seed means 1.30 / 2.23 against 1.30 / 2.42 (24 window seeds a point, 4.5 mm
+  // measured; docs/accuracy.md, "Model version 7").
+  double stiffness_factor = 0.01;
   double step_fraction = 0.3;     // time step / Rayleigh time of the smallest grain
   double particle_scale = 1.0;    // grain diameters x this (changes the gap / diameter ratio!)
   // The shape stand-in's size: a silica sphere's diameter / the equal-volume diameter of the

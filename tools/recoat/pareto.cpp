@@ -63,13 +63,13 @@ std::vector<WindowVariant> window_variants(bool quick) {
   };
   with("window quasi-2D (0.48 mm wide)", [](auto& s) { s.width_mm = 0.48; });
   with("window wide (1.2 mm)", [](auto& s) { s.width_mm = 1.2; });
+  with("window stiffer (E x 0.03, the default of model versions 4-6)", [](auto& s) { s.stiffness_factor = 0.03; });
   with("window stiffer (E x 0.1, the default until 2026-12-18)", [](auto& s) { s.stiffness_factor = 0.1; });
-  with("window stiffer (E x 0.3)", [](auto& s) { s.stiffness_factor = 0.3; });
-  with("window softer (E x 0.01)", [](auto& s) { s.stiffness_factor = 0.01; });
+  with("window softer (E x 0.003)", [](auto& s) { s.stiffness_factor = 0.003; });
   with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
   with("window short (3 mm measured, the default of model version 4)", [](auto& s) { s.measure_mm = 3.0; });
-  with("window longer (6 mm measured)", [](auto& s) { s.measure_mm = 6.0; });
+  with("window 4.5 mm measured (the default of model versions 5-6)", [](auto& s) { s.measure_mm = 4.5; });
   with("window longest (9 mm measured)", [](auto& s) { s.measure_mm = 9.0; });
   with("window pile kept to the end (model version 4's run-on)", [](auto& s) { s.drop_pile_after_mm = -1; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
