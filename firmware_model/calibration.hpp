@@ -36,7 +36,7 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     added (5 answered it as a first layer: 4.05 pp rms on the held-out previous-layer points).
 //  7: a softer sand (stiffness_factor 0.01, was 0.03) and a longer measured stretch (measure_mm
 //     6, was 4.5), with the Verlet skin at 0.35 of the largest diameter (was 0.25): about what a
-//     layer cost at 6, and one run 1.65 / 2.34 pp rms from the engine on the grid / held out
+//     layer cost at 6, and one run 1.64 / 2.46 pp rms from the engine on the grid / held out
 //     where 6 was 1.79 / 2.68 (docs/accuracy.md, "Model version 7").
 inline constexpr int kRealtimeModelVersion = 7;
 

@@ -22,6 +22,19 @@ double residual_sd(const Eigen::VectorXd& residual, int parameters) {
   return dof > 0 ? std::sqrt(residual.squaredNorm() / dof) : 0.0;
 }
 
+// y ~ offset + scale * x by least squares (QR, for conditioning), with its residual sd (n - 2):
+// every map of the window onto the engine (one run's, the seed means', K-run means') and the
+// choice's bootstrap fit it the same way.
+struct LinearMap {
+  double offset = 0, scale = 0, residual_sd = 0;
+};
+LinearMap fit_linear_map(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+  Eigen::MatrixXd B(x.size(), 2);
+  B.col(0).setOnes();
+  B.col(1) = x;
+  const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y);
+  return {ab(0), ab(1), residual_sd(y - B * ab, 2)};
+}
 
 }  // namespace
 
@@ -33,20 +46,15 @@ std::vector<double> choice_bootstrap_share(const std::vector<Eigen::VectorXd>& s
   std::vector<double> wins(std::size_t(candidates), 0.0);
   std::mt19937_64 draw(20261220);
   std::vector<int> pick(static_cast<std::size_t>(n));
-  Eigen::MatrixXd M(n, 2);
-  Eigen::VectorXd yb(n);
+  Eigen::VectorXd xb(n), yb(n);
   for (int b = 0; b < resamples; ++b) {
     for (int& p : pick) p = int(draw() % std::uint64_t(n));
+    for (int i = 0; i < n; ++i) yb(i) = y(pick[std::size_t(i)]);
     double best = std::numeric_limits<double>::infinity();
     int chosen = 0;
     for (int c = 0; c < candidates; ++c) {
-      for (int i = 0; i < n; ++i) {
-        M(i, 0) = 1;
-        M(i, 1) = seed_means[std::size_t(c)](pick[std::size_t(i)]);
-        yb(i) = y(pick[std::size_t(i)]);
-      }
-      const Eigen::VectorXd ab = M.colPivHouseholderQr().solve(yb);
-      const double sd = residual_sd(yb - M * ab, 2);
+      for (int i = 0; i < n; ++i) xb(i) = seed_means[std::size_t(c)](pick[std::size_t(i)]);
+      const double sd = fit_linear_map(xb, yb).residual_sd;
       if (sd < best) {  // ties go to the earlier candidate, as in the fit
         best = sd;
         chosen = c;
@@ -132,30 +140,24 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
           rise.push_back(second.porosity - r.result.porosity);
         }
       }
-    Eigen::MatrixXd B(rows, 2);
-    B.col(0).setOnes();
-    B.col(1) = raw;
-    const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y_runs);
-    const double sd = residual_sd(y_runs - B * ab, 2);
-    Eigen::MatrixXd M(n, 2);
-    M.col(0).setOnes();
-    for (int i = 0; i < n; ++i) M(i, 1) = raw.segment(i * window_seeds, window_seeds).mean();
-    const Eigen::VectorXd mean_ab = M.colPivHouseholderQr().solve(y);
-    const double mean_sd = residual_sd(y - M * mean_ab, 2);
+    const LinearMap one_run = fit_linear_map(raw, y_runs);
+    Eigen::VectorXd seed_means(n);
+    for (int i = 0; i < n; ++i) seed_means(i) = raw.segment(i * window_seeds, window_seeds).mean();
+    const double mean_sd = fit_linear_map(seed_means, y).residual_sd;
     if (report) {
       report->rolling_candidates.push_back(mu_r);
-      report->residual_sd.push_back(sd);
+      report->residual_sd.push_back(one_run.residual_sd);
       report->seed_mean_residual_sd.push_back(mean_sd);
     }
-    candidate_seed_means.push_back(M.col(1));
+    candidate_seed_means.push_back(seed_means);
     if (mean_sd < best) {
       best = mean_sd;
       best_raw = raw;
       best_rise = rise;
       cal.silica_rolling_friction = mu_r;
-      cal.window_offset = ab(0);
-      cal.window_scale = ab(1);
-      cal.window_residual_sd = sd;
+      cal.window_offset = one_run.offset;
+      cal.window_scale = one_run.scale;
+      cal.window_residual_sd = one_run.residual_sd;
     }
   }
   if (report && rolling_candidates.size() > 1)
@@ -167,27 +169,25 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   // means' scatter and not one draw of it.
   for (int K = 2; K <= kMaxWindowRuns && 2 * K <= window_seeds; ++K) {
     const int groups = window_seeds / K;
-    Eigen::MatrixXd B(n * groups, 2);
-    Eigen::VectorXd y_means(n * groups);
+    Eigen::VectorXd means(n * groups), y_means(n * groups);
     for (int i = 0; i < n; ++i)
       for (int g = 0; g < groups; ++g) {
-        B(i * groups + g, 0) = 1;
-        B(i * groups + g, 1) = best_raw.segment(i * window_seeds + g * K, K).mean();
+        means(i * groups + g) = best_raw.segment(i * window_seeds + g * K, K).mean();
         y_means(i * groups + g) = points[std::size_t(i)].porosity;
       }
-    const Eigen::VectorXd ab = B.colPivHouseholderQr().solve(y_means);
+    const LinearMap fit = fit_linear_map(means, y_means);
     Calibration::MeanMap& m = cal.mean_maps[std::size_t(K - 1)];
     m.runs = K;
-    m.offset = ab(0);
-    m.scale = ab(1);
-    m.residual_sd = residual_sd(y_means - B * ab, 2);
+    m.offset = fit.offset;
+    m.scale = fit.scale;
+    m.residual_sd = fit.residual_sd;
   }
   cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
 
   // The fitted tier's substrate offset: the window's mean raw rise, in engine porosity by the
   // slope of the map for the mean of the most runs. One run's map is flattened by that run's
-  // scatter (regression dilution: 0.70 against 0.93 for 8-run means in the calibration of
-  // 2026-12-20 20:09), and the rise is a difference of expected values, so the least diluted
+  // scatter (regression dilution: 0.75 against 0.93 for 8-run means in the calibration of
+  // model version 7), and the rise is a difference of expected values, so the least diluted
   // slope is the right one.
   double rise_mean = 0;
   for (double d : best_rise) rise_mean += d;

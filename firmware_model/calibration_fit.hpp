@@ -89,9 +89,8 @@ PointWindowRun run_point_window(const LayerCommands& point, Run&& run) {
 
 // Window seeds per point that also lay a second like layer, for the fitted tier's substrate
 // offset (Calibration::fitted_previous_layer_offset). 8 x 13 grid points give the mean rise to
-// about 0.25 pp
-// (one rise scatters 2.4-2.8 pp: the calibrations of 2026-12-20); more seeds would only lengthen
-// the calibration.
+// about 0.2-0.25 pp (one rise scatters 2.1-2.8 pp in the calibrations of 2026-12-20); more seeds
+// would only lengthen the calibration.
 inline constexpr int kSubstrateRiseSeeds = 8;
 
 // The window seeds a fit runs at every point: settings.seed, settings.seed + 1, ... The

@@ -156,7 +156,8 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   // Simulation of Liquids, 2nd ed. 2017, §5.3). 0.35 of the largest diameter since model
   // version 7 (0.25 before: of 0.15-0.35 the fastest with E x 0.1, docs/accuracy.md, "Paying for
   // the settling"): with the softer sand's longer step a grain moves further a step and the list
-  // was rebuilt every 10 steps; 0.35 takes 10 % fewer instructions a layer (0.5: the same). The
+  // was rebuilt every 8.3 steps (the pair search 32 % of the instructions); 0.35 rebuilds it
+  // every 13 steps and takes 10 % fewer instructions a layer (0.5: every 20, the same). The
   // skin changes which pairs are listed, never which touch; the feed and the freezing run at each
   // rebuild, so it changes the bits.
   skin_m_ = 0.35 * d_max_mm * 1e-3;

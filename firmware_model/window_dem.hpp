@@ -92,8 +92,8 @@ struct WindowSettings {
   // without (run time 0.99 of version 4's over the design, 8 seeds; 4 mm 0.90, 5 mm 1.11;
   // docs/accuracy.md, "Model version 5").
   // 6 mm since model version 7, when the softer sand (below) paid for it: one run 1.65 / 2.34 pp
-  // rms from the engine on the grid / held out against 1.80 / 2.55 with 4.5 mm at E x 0.01
-  // (24 window seeds a point; docs/accuracy.md, "Model version 7").
+  // rms from the engine on the grid / held out against 1.80 / 2.55 with 4.5 mm, both at E x 0.01
+  // and skin 0.25 (24 window seeds a point; docs/accuracy.md, "Model version 7").
   double measure_mm = 6.0;
   double bin_mm = 0.5;            // measuring bins along the travel (batch means for the sd)
   // Young's modulus of the sand x this. 0.03 (was 0.1 until 2026-12-18): 45 % fewer steps

@@ -544,11 +544,13 @@ int run_calibrate(const CalibrateOptions& opt) {
   if (!previous_layer_rows.empty())
     print_rows("held-out points on a previous layer (the last of like layers; not fitted on)", previous_layer_rows);
   std::printf("\nsilica rolling friction %.3f (candidates:", cal.silica_rolling_friction);
-  for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i)
-    std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f, chosen in %.0f %% of resamples", report.rolling_candidates[i],
+  for (std::size_t i = 0; i < report.rolling_candidates.size(); ++i) {
+    std::printf(" %.3g -> seed means sd %.4f, one run sd %.4f", report.rolling_candidates[i],
                 i < report.seed_mean_residual_sd.size() ? report.seed_mean_residual_sd[i] : NAN,
-                i < report.residual_sd.size() ? report.residual_sd[i] : NAN,
-                i < report.choice_bootstrap_share.size() ? 100 * report.choice_bootstrap_share[i] : NAN);
+                i < report.residual_sd.size() ? report.residual_sd[i] : NAN);
+    if (i < report.choice_bootstrap_share.size())  // none with one candidate
+      std::printf(", chosen in %.0f %% of resamples", 100 * report.choice_bootstrap_share[i]);
+  }
   std::printf(")\nwindow map: full = %.4f + %.4f x window, residual sd %.4f\n", cal.window_offset, cal.window_scale,
               cal.window_residual_sd);
   std::printf("rms error, pp (one window run / the window's mean over %d seeds / fitted tier): "
