@@ -3,6 +3,7 @@
 
 #include "firmware_model/contact/hertz_mindlin.hpp"
 #include "firmware_model/contact/rolling_resistance.hpp"
+#include "firmware_model/rigid_dimer.hpp"
 
 #include <Eigen/Geometry>
 
@@ -64,6 +65,12 @@ inline double nearest_image(double dx, double W) {
   return dx;
 }
 
+// Mass fraction to number fraction, both sands having the same size distribution.
+double silica_number_fraction(const SandAndMachine& sand, double mass_fraction) {
+  const double ns = mass_fraction / sand.silica_density_kg_m3, nc = (1 - mass_fraction) / sand.ceramsite_density_kg_m3;
+  return ns + nc > 0 ? ns / (ns + nc) : 0;
+}
+
 // The fastest speed check_commands lets through (predictor.cpp): the grid must hold the active
 // stretch at it.
 constexpr double kMaxCommandSpeed_mm_s = 1000;
@@ -72,6 +79,7 @@ enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
 constexpr double kNoPileDrop = std::numeric_limits<double>::infinity();
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
+enum Body : std::uint8_t { kSingle = 0, kDimerLead = 1, kDimerTail = 2 };
 
 }  // namespace
 
@@ -82,7 +90,12 @@ std::uint64_t WindowSettings::hash() const {
     const unsigned char* b = static_cast<const unsigned char*>(p);
     for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
   };
-  for (const WindowSettingField& f : kWindowSettingFields) mix(&(this->*f.member), sizeof(double));
+  for (const WindowSettingField& f : kWindowSettingFields) {
+    // A setting added after calibrations were shipped enters only when it is on, so that a
+    // calibration made before it existed still holds for the defaults.
+    if (f.member == &WindowSettings::silica_dimer_length && silica_dimer_length == 0) continue;
+    mix(&(this->*f.member), sizeof(double));
+  }
   mix(&capacity, sizeof capacity);
   // Not the seed (since model version 3): it draws one sample of the same model, and a
   // calibration fitted on seeds 1..6 holds for seed 7 as for seed 1 (so `recoat predict --window
@@ -110,6 +123,11 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   if (s.silica_sphere_scale < 0.5 || s.silica_sphere_scale > 1.5)
     throw std::invalid_argument("window settings: silica_sphere_scale = " + std::to_string(s.silica_sphere_scale) +
                                 " is outside 0.5-1.5 (a clump's extents lie within 0.8-1.4 of its equal-volume diameter)");
+  if (!(s.silica_dimer_length == 0 ||
+        (s.silica_dimer_length > s.silica_sphere_scale && s.silica_dimer_length <= 2 * s.silica_sphere_scale)))
+    throw std::invalid_argument("window settings: silica_dimer_length = " + std::to_string(s.silica_dimer_length) +
+                                " must be 0 (a sphere) or lie above silica_sphere_scale and at most twice it (" +
+                                std::to_string(s.silica_sphere_scale) + ")");
   if (!(s.warmup_mm >= 0)) throw std::invalid_argument("window settings: warmup_mm must be >= 0");
   if (!(s.prefeed_s >= 0)) throw std::invalid_argument("window settings: prefeed_s must be >= 0");
   if (!std::isfinite(s.drop_pile_after_mm))
@@ -133,6 +151,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     a->assign(n, 0.0);
   material_.assign(n, 0);
   state_.assign(n, 0);
+  body_.assign(n, kSingle);
   slot_partner_.assign(n * kSlots, -1);
   slot_stamp_.assign(n * kSlots, 0);
   slot_xi_.assign(n * kSlots * 3, 0.0);
@@ -185,12 +204,31 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   const double r_min = 0.5e-3 * sand.min_diameter_mm * s.particle_scale, k = s.silica_sphere_scale;
   volume_factor_[kSilica] = 1 / (k * k * k);
   const double E_soft = sand.youngs_modulus_Pa * s.stiffness_factor;
+  double silica_density = sand.silica_density_kg_m3 / (k * k * k);
+  grain_extent_max_m_ = d_max_m_;
+  dimers_ = s.silica_dimer_length > 0;
+  if (dimers_) {
+    // A dimer of width k and length L (both / d_eq): spheres of diameter k d_eq, centres
+    // (L - k) d_eq apart. Each sphere counts half the clump's volume (its full sphere's / 2k^3),
+    // so the pair counts the clump's whatever their lens. Its Rayleigh time: a contact on
+    // either sphere meets at least the body's effective mass along the normal,
+    // 1 / (1/M + h^2 / I_perp) (the lever arm's part across n is at most h), with I_perp as
+    // set in add_dimer; as a density over one sphere's volume that is rho / 2k^3 x 2 x that / M.
+    dimer_width_ = k;
+    dimer_half_sep_per_radius_ = (s.silica_dimer_length - k) / k;
+    volume_factor_[kSilica] = 1 / (2 * k * k * k);
+    const double h2 = dimer_half_sep_per_radius_ * dimer_half_sep_per_radius_;  // (h / r)^2
+    const double m_eff_over_M = (0.4 + h2) / (0.4 + 2 * h2);
+    silica_density = sand.silica_density_kg_m3 / (k * k * k) * m_eff_over_M;
+    grain_extent_max_m_ = std::max(d_max_m_, s.silica_dimer_length * sand.max_diameter_mm * s.particle_scale * 1e-3);
+  }
   dt_ = s.step_fraction *
         std::min(contact::rayleigh_time(r_min, sand.ceramsite_density_kg_m3, E_soft, sand.poisson_ratio),
-                 contact::rayleigh_time(r_min * k, sand.silica_density_kg_m3 / (k * k * k), E_soft, sand.poisson_ratio));
+                 contact::rayleigh_time(r_min * k, silica_density, E_soft, sand.poisson_ratio));
   // The feed's trials per step: its rate over the top band of the slot (the width across, the
   // slot less a largest grain along y, as feed() draws them).
-  const double band_mm2 = s.width_mm * std::max(0.0, sand.slot_width_mm - d_max_mm);
+  const double extent_mm = dimers_ ? grain_extent_max_m_ * 1e3 : d_max_mm;
+  const double band_mm2 = s.width_mm * std::max(0.0, sand.slot_width_mm - extent_mm);
   feed_trials_per_step_ = s.feed_trials_per_mm2_us * band_mm2 * dt_ * 1e6;
   if (feed_trials_per_step_ > 64)
     throw std::invalid_argument("window settings: feed_trials_per_mm2_us = " + std::to_string(s.feed_trials_per_mm2_us) +
@@ -236,6 +274,7 @@ int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t m
   radius_[i] = r;
   material_[i] = material;
   state_[i] = state;
+  body_[i] = kSingle;
   const double rho = material == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
   const double m = rho * 4.0 / 3.0 * kPi * r * r * r * volume_factor_[material];
   mass_[i] = state == kMobile ? m : 0.0;
@@ -244,6 +283,28 @@ int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t m
   for (int k = 0; k < kSlots; ++k) slot_partner_[std::size_t(i) * kSlots + k] = -1;
   for (int w = 0; w < kWalls; ++w) wall_used_[std::size_t(i) * kWalls + w] = 0;
   return i;
+}
+
+int WindowDem::add_dimer(double x, double y, double z, double d, const double u[3]) noexcept {
+  if (count_ + 2 > settings_.capacity) {
+    overflow_ = true;
+    return -1;
+  }
+  const double r = 0.5 * d * dimer_width_, h = r * dimer_half_sep_per_radius_;
+  auto wrap = [&](double v) { return v < 0 ? v + width_m_ : (v >= width_m_ ? v - width_m_ : v); };
+  const int a = add_sphere(wrap(x + h * u[0]), y + h * u[1], z + h * u[2], r, kSilica, kMobile);
+  const int b = add_sphere(wrap(x - h * u[0]), y - h * u[1], z - h * u[2], r, kSilica, kMobile);
+  const double M = mass_[a] + mass_[b];  // each sphere was given half the clump's mass
+  // Inertia as of two equal spheres of half the mass each at +-h from the centre (the lens they
+  // share is counted twice; the mass is right, its spread slightly too far out).
+  const double I_axis = 0.4 * M * r * r, I_perp = M * (0.4 * r * r + h * h);
+  mass_[a] = mass_[b] = M;
+  inv_mass_[a] = inv_mass_[b] = 1 / M;
+  inv_inertia_[a] = 1 / I_perp;
+  inv_inertia_[b] = 1 / I_axis;
+  body_[a] = kDimerLead;
+  body_[b] = kDimerTail;
+  return a;
 }
 
 // The rough floor's tile: grains of one diameter placed at random without overlap (random
@@ -354,8 +415,8 @@ bool WindowDem::overlaps_any(double x, double y, double z, double r) const noexc
 // per call; a grain goes in where it overlaps nothing, falling at the pour speed. Grains inserted
 // this call are checked against each other too (they enter the grid at once).
 void WindowDem::feed(double y_front, double vy_recoater) noexcept {
-  const double d_max = d_max_m_;
-  const double y0 = y_front + 0.5 * d_max, y1 = y_front + sand_.slot_width_mm * 1e-3 - 0.5 * d_max;
+  const double d_max = d_max_m_, extent = grain_extent_max_m_;
+  const double y0 = y_front + 0.5 * extent, y1 = y_front + sand_.slot_width_mm * 1e-3 - 0.5 * extent;
   const double z_top = (sand_.slot_height_mm + settings_.feed_height_mm) * 1e-3;
   // Trials at a fixed rate in time and over the band's area (feed_trials_per_mm2_us), owed since
   // the last call: the sand fed does not depend on how often the contact list is rebuilt (it
@@ -365,18 +426,37 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
   for (int trial = 0; trial < trials; ++trial) {
     const double d = draw_diameter_m();
     double r = 0.5 * d;
-    const double x = uniform() * width_m_, y = y0 + uniform() * (y1 - y0), z = z_top - r - uniform() * 0.5 * d_max;
+    const double x = uniform() * width_m_, y = y0 + uniform() * (y1 - y0), z_draw = uniform();
+    double z = z_top - r - z_draw * 0.5 * d_max;
     const std::uint8_t mat = uniform() < silica_number_fraction_ ? kSilica : kCeramsite;
-    if (mat == kSilica) r *= settings_.silica_sphere_scale;
-    if (overlaps_any(x, y, z, r)) continue;
-    const int i = add_sphere(x, y, z, r, mat, kMobile);
-    if (i < 0) return;
-    vy_[i] = vy_recoater;
-    vz_[i] = -kPourSpeed_m_s;
-    const int c = cell_index(x, y, z);
-    cell_of_[i] = c;
-    next_in_cell_[i] = cell_head_[c];
-    cell_head_[c] = i;
+    int first = -1, n = 1;
+    if (mat == kSilica && dimers_) {
+      // A dimer at a random orientation (uniform on the sphere of directions), its top as deep
+      // in the band as a sphere's would be.
+      const double cos_t = 2 * uniform() - 1, phi = 2 * kPi * uniform(), sin_t = std::sqrt(1 - cos_t * cos_t);
+      const double u[3] = {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
+      const double rs = r * dimer_width_, h = rs * dimer_half_sep_per_radius_;
+      z = z_top - (rs + h * std::abs(cos_t)) - z_draw * 0.5 * d_max;
+      double xa = x + h * u[0], xb = x - h * u[0];
+      xa += xa < 0 ? width_m_ : (xa >= width_m_ ? -width_m_ : 0.0);
+      xb += xb < 0 ? width_m_ : (xb >= width_m_ ? -width_m_ : 0.0);
+      if (overlaps_any(xa, y + h * u[1], z + h * u[2], rs) || overlaps_any(xb, y - h * u[1], z - h * u[2], rs)) continue;
+      first = add_dimer(x, y, z, d, u);
+      n = 2;
+    } else {
+      if (mat == kSilica) r *= settings_.silica_sphere_scale;
+      if (overlaps_any(x, y, z, r)) continue;
+      first = add_sphere(x, y, z, r, mat, kMobile);
+    }
+    if (first < 0) return;
+    for (int i = first; i < first + n; ++i) {
+      vy_[i] = vy_recoater;
+      vz_[i] = -kPourSpeed_m_s;
+      const int c = cell_index(x_[i], y_[i], z_[i]);
+      cell_of_[i] = c;
+      next_in_cell_[i] = cell_head_[c];
+      cell_head_[c] = i;
+    }
   }
 }
 
@@ -415,12 +495,14 @@ void WindowDem::find_pairs() noexcept {
             const double ddx = nearest_image(xi - x_[j], width_m_);
             const double ddy = yi - y_[j], ddz = zi - z_[j], rr = ri + radius_[j];
             if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
+            const int lo = std::min(i, j), hi = std::max(i, j);
+            if (hi == lo + 1 && body_[lo] == kDimerLead) continue;  // a dimer's own two spheres
             if (pairs_ >= cap) {
               overflow_ = true;
               return;
             }
-            pair_i_[pairs_] = std::min(i, j);
-            pair_j_[pairs_] = std::max(i, j);
+            pair_i_[pairs_] = lo;
+            pair_j_[pairs_] = hi;
             ++pairs_;
           }
         }
@@ -550,12 +632,16 @@ void WindowDem::integrate(double dt) noexcept {
   for (int i = 0; i < count_; ++i) {
     const double im = inv_mass_[i];
     if (im == 0) continue;
-    vx_[i] += fx_[i] * im * dt; vy_[i] += fy_[i] * im * dt; vz_[i] += fz_[i] * im * dt;
-    const double ii = inv_inertia_[i];
-    wx_[i] += tx_[i] * ii * dt; wy_[i] += ty_[i] * ii * dt; wz_[i] += tz_[i] * ii * dt;
-    x_[i] += vx_[i] * dt; y_[i] += vy_[i] * dt; z_[i] += vz_[i] * dt;
-    if (x_[i] < 0) x_[i] += width_m_;
-    else if (x_[i] >= width_m_) x_[i] -= width_m_;
+    if (body_[i] == kSingle) {
+      vx_[i] += fx_[i] * im * dt; vy_[i] += fy_[i] * im * dt; vz_[i] += fz_[i] * im * dt;
+      const double ii = inv_inertia_[i];
+      wx_[i] += tx_[i] * ii * dt; wy_[i] += ty_[i] * ii * dt; wz_[i] += tz_[i] * ii * dt;
+      x_[i] += vx_[i] * dt; y_[i] += vy_[i] * dt; z_[i] += vz_[i] * dt;
+      if (x_[i] < 0) x_[i] += width_m_;
+      else if (x_[i] >= width_m_) x_[i] -= width_m_;
+    } else if (body_[i] == kDimerLead) {
+      integrate_dimer(i, dt);  // moves its tail, i + 1, too; the tail's moves are noted next
+    }
     const double mx = nearest_image(x_[i] - built_x_[i], width_m_);
     const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
     const double move2 = mx * mx + my * my + mz * mz;
@@ -569,6 +655,52 @@ void WindowDem::integrate(double dt) noexcept {
     }
     if (!(std::isfinite(vx_[i]) && std::isfinite(vy_[i]) && std::isfinite(vz_[i]))) diverged_ = true;
   }
+}
+
+// A dimer as one rigid body (rigid_dimer.hpp), from its two spheres' forces and torques; then
+// the two spheres' places and velocities are set from the body's.
+void WindowDem::integrate_dimer(int a, double dt) noexcept {
+  const int b = a + 1;
+  const double M = mass_[a];
+  // Each sphere's weight was put in as -g M (mass_ is the body's): the body's is once that.
+  const V3 fa(fx_[a], fy_[a], fz_[a]), fb(fx_[b], fy_[b], fz_[b]);
+  const V3 F = fa + fb + V3(0, 0, sand_.gravity_m_s2 * M);
+  const V3 e(nearest_image(x_[a] - x_[b], width_m_), y_[a] - y_[b], z_[a] - z_[b]);
+  const double h = radius_[a] * dimer_half_sep_per_radius_;
+  RigidDimerState body{V3(x_[b], y_[b], z_[b]) + 0.5 * e,
+                       0.5 * (V3(vx_[a], vy_[a], vz_[a]) + V3(vx_[b], vy_[b], vz_[b])),
+                       V3(wx_[a], wy_[a], wz_[a]), e.normalized()};
+  // Torque about the centre: the spheres' own (contact torques about their centres) and the
+  // moments of their forces at the arms +- h u.
+  const V3 T = V3(tx_[a] + tx_[b], ty_[a] + ty_[b], tz_[a] + tz_[b]) + h * body.axis.cross(fa - fb);
+  step_rigid_dimer(body, F, T, inv_mass_[a], inv_inertia_[a], inv_inertia_[b], dt);
+  const V3& c = body.centre;
+  const V3 arm = h * body.axis, spin = body.angular_velocity.cross(arm);
+  auto wrap = [&](double v) { return v < 0 ? v + width_m_ : (v >= width_m_ ? v - width_m_ : v); };
+  x_[a] = wrap(c.x() + arm.x()); y_[a] = c.y() + arm.y(); z_[a] = c.z() + arm.z();
+  x_[b] = wrap(c.x() - arm.x()); y_[b] = c.y() - arm.y(); z_[b] = c.z() - arm.z();
+  const V3& vc = body.velocity;
+  vx_[a] = vc.x() + spin.x(); vy_[a] = vc.y() + spin.y(); vz_[a] = vc.z() + spin.z();
+  vx_[b] = vc.x() - spin.x(); vy_[b] = vc.y() - spin.y(); vz_[b] = vc.z() - spin.z();
+  const V3& w = body.angular_velocity;
+  wx_[a] = wx_[b] = w.x(); wy_[a] = wy_[b] = w.y(); wz_[a] = wz_[b] = w.z();
+}
+
+double WindowDem::dimer_separation_error() const noexcept {
+  double worst = 0;
+  for (int i = 0; i + 1 < count_; ++i) {
+    if (body_[i] != kDimerLead || state_[i] != kMobile) continue;
+    const double dx = nearest_image(x_[i] - x_[i + 1], width_m_), dy = y_[i] - y_[i + 1], dz = z_[i] - z_[i + 1];
+    const double set = 2 * radius_[i] * dimer_half_sep_per_radius_;
+    worst = std::max(worst, std::abs(std::sqrt(dx * dx + dy * dy + dz * dz) - set) / set);
+  }
+  return worst;
+}
+
+int WindowDem::dimers() const noexcept {
+  int n = 0;
+  for (int i = 0; i < count_; ++i) n += body_[i] == kDimerLead;
+  return n;
 }
 
 // Grains far enough behind the blade stop moving (frozen); further back they are measured
@@ -585,43 +717,55 @@ void WindowDem::retire(bool measuring) noexcept {
   const double freeze_y = freeze_line_y();
   const double drop_y = drop_line_y();
   const double bin_m = settings_.bin_mm * 1e-3;
+  const double lost_y = grid_y0_ + (cells_y_ - 1) * cell_m_;
   int kept = 0;
-  for (int i = 0; i < count_; ++i) {
-    const bool ahead_lost = y_[i] > grid_y0_ + (cells_y_ - 1) * cell_m_;
-    if (state_[i] == kMobile && y_[i] > pile_drop_y_ && !ahead_lost) {
-      remap_[i] = -1;  // the pile after the last bin (drop_pile_after_mm): not measured
+  for (int i = 0; i < count_;) {
+    // A dimer is retired as one body, by its centre: both its spheres or neither.
+    const int n = body_[i] == kDimerLead ? 2 : 1;
+    const double y = n == 1 ? y_[i] : 0.5 * (y_[i] + y_[i + 1]);
+    const bool ahead_lost = y > lost_y;
+    if (state_[i] == kMobile && y > pile_drop_y_ && !ahead_lost) {
+      for (int k = i; k < i + n; ++k) remap_[k] = -1;  // the pile after the last bin (drop_pile_after_mm): not measured
+      i += n;
       continue;
     }
-    if (y_[i] < drop_y || ahead_lost) {
+    if (y < drop_y || ahead_lost) {
       if (ahead_lost) ++lost_ahead_;
-      if (measuring && !ahead_lost && y_[i] >= measure_y0_) {
-        const int b = int((y_[i] - measure_y0_) / bin_m);
+      if (measuring && !ahead_lost && y >= measure_y0_) {
+        const int b = int((y - measure_y0_) / bin_m);
         if (b < bins_in_segment_) {
-          // A silica stand-in counts its clump's volume: its sphere's slab volume / k^3 (for a
-          // grain cut by the slab's faces, an approximation of the clump's own slab volume).
-          bin_volume_m3_[std::size_t(bin_base_ + b)] +=
-              sphere_slab_volume(radius_[i], z_[i], -thickness_m_, 0.0) * volume_factor_[material_[i]];
-          // The next layer's substrate: what reaches into this layer's slab or lies within a
-          // grain of its bottom (so an empty layer still leaves the layer below it).
-          if (record_deposit_ && z_[i] + radius_[i] > -thickness_m_ - d_max_m_ && deposit_count_ < settings_.capacity / 4) {
-            const int k = deposit_count_++;
-            deposit_x_[k] = x_[i];
-            deposit_y_[k] = y_[i] - measure_y0_;
-            deposit_z_[k] = z_[i];  // relative to the slab's top (the blade's edge, z = 0)
-            deposit_r_[k] = radius_[i];
-            deposit_material_[k] = material_[i];
+          for (int k = i; k < i + n; ++k) {
+            // A silica stand-in counts its clump's volume: its sphere's slab volume / k^3 (a
+            // dimer's sphere, / 2k^3; for a grain cut by the slab's faces, an approximation of
+            // the clump's own slab volume).
+            bin_volume_m3_[std::size_t(bin_base_ + b)] +=
+                sphere_slab_volume(radius_[k], z_[k], -thickness_m_, 0.0) * volume_factor_[material_[k]];
+            // The next layer's substrate: what reaches into this layer's slab or lies within a
+            // grain of its bottom (so an empty layer still leaves the layer below it).
+            if (record_deposit_ && z_[k] + radius_[k] > -thickness_m_ - d_max_m_ && deposit_count_ < settings_.capacity / 4) {
+              const int q = deposit_count_++;
+              deposit_x_[q] = x_[k];
+              deposit_y_[q] = y_[k] - measure_y0_;
+              deposit_z_[q] = z_[k];  // relative to the slab's top (the blade's edge, z = 0)
+              deposit_r_[q] = radius_[k];
+              deposit_material_[q] = material_[k];
+            }
           }
         }
       }
-      remap_[i] = -1;
+      for (int k = i; k < i + n; ++k) remap_[k] = -1;
+      i += n;
       continue;
     }
-    if (state_[i] == kMobile && y_[i] < freeze_y) {
-      state_[i] = kFrozen;
-      mass_[i] = inv_mass_[i] = inv_inertia_[i] = 0;
-      vx_[i] = vy_[i] = vz_[i] = wx_[i] = wy_[i] = wz_[i] = 0;
+    for (int k = i; k < i + n; ++k) {
+      if (state_[k] == kMobile && y < freeze_y) {
+        state_[k] = kFrozen;
+        mass_[k] = inv_mass_[k] = inv_inertia_[k] = 0;
+        vx_[k] = vy_[k] = vz_[k] = wx_[k] = wy_[k] = wz_[k] = 0;
+      }
+      remap_[k] = kept++;
     }
-    remap_[i] = kept++;
+    i += n;
   }
   if (kept == count_) return;
   list_valid_ = false;  // indices changed
@@ -633,7 +777,7 @@ void WindowDem::retire(bool measuring) noexcept {
       vx_[t] = vx_[i]; vy_[t] = vy_[i]; vz_[t] = vz_[i];
       wx_[t] = wx_[i]; wy_[t] = wy_[i]; wz_[t] = wz_[i];
       radius_[t] = radius_[i]; mass_[t] = mass_[i]; inv_mass_[t] = inv_mass_[i]; inv_inertia_[t] = inv_inertia_[i];
-      material_[t] = material_[i]; state_[t] = state_[i];
+      material_[t] = material_[i]; state_[t] = state_[i]; body_[t] = body_[i];
       std::memcpy(&wall_used_[std::size_t(t) * kWalls], &wall_used_[std::size_t(i) * kWalls], kWalls);
       std::memcpy(&wall_xi_[std::size_t(t) * kWalls * 3], &wall_xi_[std::size_t(i) * kWalls * 3],
                   sizeof(double) * kWalls * 3);
@@ -672,6 +816,8 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
   const double d = sand_.mean_diameter_mm * settings_.particle_scale;
   const double grain_mm3 = kPi / 6 * d * d * d;
   const double h = c.thickness_mm;
+  // A silica dimer is two spheres to step.
+  const double spheres_per_grain = dimers_ ? 1 + silica_number_fraction(sand_, c.silica_mass_fraction) : 1.0;
   auto grains = [&](double active_mm) {
     const double volume_mm3 = settings_.width_mm *
                               (sand_.slot_width_mm * (sand_.slot_height_mm + settings_.feed_height_mm) +
@@ -692,7 +838,7 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
     particle_seconds += grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + with_pile_mm) / v +
                         behind_grains * (run_on_mm - with_pile_mm) / v;
   }
-  return particle_seconds / dt_;
+  return spheres_per_grain * particle_seconds / dt_;
 }
 
 WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_friction,
@@ -712,12 +858,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   rolling_[kCeramsite] = sand_.ceramsite_rolling_friction;
   rolling_[kSilica] = silica_rolling_friction;
   thickness_m_ = c.thickness_mm * 1e-3;
-  // Mass fraction to number fraction, both sands having the same size distribution.
-  {
-    const double xs = c.silica_mass_fraction;
-    const double ns = xs / sand_.silica_density_kg_m3, nc = (1 - xs) / sand_.ceramsite_density_kg_m3;
-    silica_number_fraction_ = ns + nc > 0 ? ns / (ns + nc) : 0;
-  }
+  silica_number_fraction_ = silica_number_fraction(sand_, c.silica_mass_fraction);
 
   // The substrate: this core's previous deposit dropped by h, or the rough floor.
   count_ = 0;

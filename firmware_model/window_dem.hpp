@@ -119,6 +119,18 @@ struct WindowSettings {
   // evidence: the engine's layer gets denser with more silica at 160-200 mm/s, the
   // equal-volume sphere's did not; docs/accuracy.md, "Model version 4").
   double silica_sphere_scale = 0.92;
+  // The shape stand-in's length, / the clump's equal-volume diameter: above 0, a silica grain is
+  // a rigid dimer (two equal overlapping spheres, tumbling as one body) of that length and of
+  // width silica_sphere_scale, with the clump's mass and counted volume, in place of the sphere.
+  // A sphere of one size cannot be both as high and as long as a clump, and the engine's
+  // thickness response (a gap of 1.5 diameters jams elongated grains more than one of 2.3) is
+  // what the sphere does not carry (docs/accuracy.md, "Model version 5"). The clumps' length is
+  // kSilicaClumpLength (below). Measured, it is not the default: at the clumps' length the layer's
+  // thickness response is flatter, its silica response the wrong way round, and its error over
+  // the design larger than the sphere's, for 1.3-1.45 x the time (docs/accuracy.md, "A dimer for
+  // the clump"). 0: a sphere. Must lie above silica_sphere_scale and at most twice it (the two
+  // spheres overlap or touch).
+  double silica_dimer_length = 0.0;
   double prefeed_s = 0.004;       // vibrating at rest before the pass, building the pile
   // The run-on after the layer's last measured bin: the drop line must still cross the active and
   // frozen stretches (31-41 % of the travel at 120-200 mm/s), but once the blade's back face is
@@ -135,6 +147,11 @@ struct WindowSettings {
   std::uint64_t hash() const;     // of every field but the seed, to tie a calibration to these settings
 };
 
+// The default scene's silica clumps' length / their equal-volume diameter: their extent along the
+// longest principal axis, averaged over its six templates (tests/sim/factory/test_clump_templates.cpp
+// checks it): the dimer stand-in's length when one is asked for (recoat pareto's row).
+inline constexpr double kSilicaClumpLength = 1.214;
+
 // The real-valued settings by name, in one list: the hash, the calibration file and the command
 // line's --window all walk it, so that a field is added in one place. (capacity and seed, an int
 // and an unsigned, are named beside it by each.)
@@ -142,7 +159,7 @@ struct WindowSettingField {
   const char* name;
   double WindowSettings::*member;
 };
-inline constexpr std::array<WindowSettingField, 14> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 15> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -157,6 +174,7 @@ inline constexpr std::array<WindowSettingField, 14> kWindowSettingFields = {{
     {"prefeed_s", &WindowSettings::prefeed_s},
     {"silica_sphere_scale", &WindowSettings::silica_sphere_scale},
     {"drop_pile_after_mm", &WindowSettings::drop_pile_after_mm},
+    {"silica_dimer_length", &WindowSettings::silica_dimer_length},
 }};
 
 // What one run of the window measured.
@@ -199,6 +217,10 @@ class WindowDem {
   const WindowSettings& settings() const { return settings_; }
   const SandAndMachine& sand() const { return sand_; }
   double time_step_s() const { return dt_; }
+  // The largest relative departure of a mobile dimer's two centres from their set distance (0
+  // without dimers): a rigid body must stay rigid (window_dem_test).
+  double dimer_separation_error() const noexcept;
+  int dimers() const noexcept;  // mobile and frozen dimers in the window now
 
  private:
   static constexpr int kSlots = 16;              // tangential springs per sphere (partners above it)
@@ -212,6 +234,11 @@ class WindowDem {
   double uniform() noexcept;
   double draw_diameter_m() noexcept;
   int add_sphere(double x, double y, double z, double r, std::uint8_t material, std::uint8_t state) noexcept;
+  // A mobile silica dimer of equal-volume diameter d about (x, y, z), its axis along u: two
+  // spheres, the lead at centre + h u at index i and the tail at centre - h u at i + 1.
+  // Returns the lead's index, or -1 (capacity).
+  int add_dimer(double x, double y, double z, double d, const double u[3]) noexcept;
+  void integrate_dimer(int a, double dt) noexcept;
   void make_floor_tile(double tile_length_m) noexcept;
   void place_substrate(double y_to) noexcept;
   void sort_tile() noexcept;
@@ -247,6 +274,15 @@ class WindowDem {
   std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
   std::vector<double> radius_, mass_, inv_mass_, inv_inertia_;  // mass and its inverses 0 when fixed
   std::vector<std::uint8_t> material_, state_;
+  // Which body a sphere belongs to: a single sphere, or the lead (i) or the tail (i + 1) of a
+  // dimer. A dimer's two spheres are always adjacent (added together, retired together, and the
+  // compaction keeps the order). Their mass_ is the body's (the contact laws' effective mass,
+  // as in the full engine, sim/effects/pair_contact.cpp), the lead's inv_inertia_ is
+  // 1 / I about an axis across the dimer, the tail's 1 / I about its own axis.
+  std::vector<std::uint8_t> body_;
+  bool dimers_ = false;
+  double dimer_width_ = 1, dimer_half_sep_per_radius_ = 0;  // width / d_eq; h / r
+  double grain_extent_max_m_ = 0;  // the longest grain's length (the feed's margins)
   int count_ = 0;
   // Contact history: per sphere, kSlots springs of pairs with a partner of higher index.
   std::vector<int> slot_partner_;

@@ -132,7 +132,12 @@ struct Reader {
   firmware::WindowSettings settings(const json& j) const {
     const std::string p = "window_settings";
     firmware::WindowSettings s;
-    for (const auto& f : firmware::kWindowSettingFields) s.*f.member = real(j, f.name, p);
+    for (const auto& f : firmware::kWindowSettingFields) {
+      // A file written before the dimer stand-in existed has no silica_dimer_length: its
+      // silica were spheres, 0 (and the settings hash leaves a 0 out, so it still matches).
+      if (f.member == &firmware::WindowSettings::silica_dimer_length && j.is_object() && !j.contains(f.name)) continue;
+      s.*f.member = real(j, f.name, p);
+    }
     s.capacity = int(integer(j, "capacity", p));
     s.seed = unsigned_integer(j, "seed", p);
     return s;

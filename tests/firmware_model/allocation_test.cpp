@@ -71,3 +71,24 @@ TEST_CASE("Averaging window runs, and pooling like layers, allocates nothing on 
   REQUIRE(p[2].window_runs == 4);
   REQUIRE(p[2].window_runs_from_earlier_layers == 2);
 }
+
+TEST_CASE("A window of silica dimers allocates nothing on the heap", "[firmware][allocation]") {
+  WindowSettings s;
+  s.measure_mm = 1.0;
+  s.silica_dimer_length = 1.214;
+  Calibration cal;
+  cal.valid = true;
+  RealtimePredictor predictor(s, cal);
+  LayerCommands c;
+  c.silica_mass_fraction = 0.5;
+  Prediction p[2];
+  recoat::tools::start_counting_allocations();
+  p[0] = predictor.predict(c, 30.0);  // rough floor
+  c.layer = 1;
+  c.substrate = Substrate::previous_layer;
+  p[1] = predictor.predict(c, 30.0);  // on its deposit
+  const long allocations = recoat::tools::stop_counting_allocations();
+  REQUIRE(allocations == 0);
+  REQUIRE(p[0].fidelity == Fidelity::window_dem);
+  REQUIRE(p[1].fidelity == Fidelity::window_dem);
+}

@@ -95,6 +95,51 @@ TEST_CASE("Window settings that cannot work are refused at construction", "[wind
   s = quick_settings();
   s.silica_sphere_scale = 0.4;  // no clump is that flat: a typo, not a shape
   REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("silica_sphere_scale"));
+  s = quick_settings();
+  s.silica_dimer_length = 0.9;  // shorter than it is wide
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("silica_dimer_length"));
+  s.silica_dimer_length = 1.9;  // over twice its width: the two spheres would not touch
+  REQUIRE_THROWS_WITH(WindowDem(SandAndMachine{}, s), Catch::Contains("silica_dimer_length"));
+}
+
+TEST_CASE("A silica dimer's step is set by its effective mass at a contact", "[window_dem]") {
+  // Rayleigh time ~ R sqrt(rho / G) (PHYSICS.md section 3). A dimer's sphere has radius k R, and
+  // a contact on it meets at least the body's effective mass along the normal, m_eff / M =
+  // (0.4 + q^2) / (0.4 + 2 q^2), q = h / r = (L - k) / k (rigid-body impulse: 1/m_eff = 1/M +
+  // h^2 / I_perp, I_perp = M (0.4 r^2 + h^2)); as a density over that sphere, rho / k^3 x
+  // m_eff / M. So its Rayleigh time is sqrt(m_eff / M / k) that of the equal-volume sphere, and
+  // at L = 1.214, k = 0.92 (0.950) shorter than the ceramsite's (1.069): it sets the step.
+  // Relative 1e-12: the same formula, rounding only.
+  WindowSettings s = quick_settings();
+  s.silica_sphere_scale = 1.0;
+  const double dt1 = WindowDem(SandAndMachine{}, s).time_step_s();
+  s.silica_sphere_scale = 0.92;
+  s.silica_dimer_length = 1.214;
+  const double q = (1.214 - 0.92) / 0.92, f = (0.4 + q * q) / (0.4 + 2 * q * q);
+  CHECK(WindowDem(SandAndMachine{}, s).time_step_s() == Approx(dt1 * std::sqrt(f / 0.92)).epsilon(1e-12));
+}
+
+TEST_CASE("Silica dimers stay rigid, and a layer of them is the same bits twice", "[window_dem]") {
+  WindowSettings s = quick_settings();
+  s.silica_dimer_length = 1.214;
+  WindowDem a(SandAndMachine{}, s), b(SandAndMachine{}, s);
+  LayerCommands c = commands(160);
+  c.silica_mass_fraction = 0.5;
+  const WindowResult ra = run(a, c), rb = run(b, c);
+  REQUIRE(ra.error == PredictError::none);
+  REQUIRE(ra.bins > 0);
+  REQUIRE(ra.porosity > 0.3);
+  REQUIRE(ra.porosity < 1.0);
+  // Dimers are left in the window (the active and frozen stretches at the run's end), and each
+  // mobile one is as long as it was made: 1e-12, rounding of the normalised axis only.
+  REQUIRE(a.dimers() > 0);
+  REQUIRE(a.dimer_separation_error() < 1e-12);
+  REQUIRE(std::memcmp(&ra.porosity, &rb.porosity, sizeof(double)) == 0);
+  REQUIRE(ra.particle_steps == rb.particle_steps);
+  // With no silica there is no dimer.
+  c.silica_mass_fraction = 0;
+  run(a, c);
+  REQUIRE(a.dimers() == 0);
 }
 
 TEST_CASE("A silica stand-in keeps its clump's mass, so its Rayleigh time goes as k^-1/2", "[window_dem]") {
@@ -127,6 +172,9 @@ TEST_CASE("The settings hash ties a calibration to the model, not to the sample"
   REQUIRE(a.hash() != b.hash());
   b = a;
   b.silica_sphere_scale = 1.0;
+  REQUIRE(a.hash() != b.hash());
+  b = a;
+  b.silica_dimer_length = 1.214;
   REQUIRE(a.hash() != b.hash());
 }
 
@@ -186,7 +234,11 @@ TEST_CASE("Dropping the pile in the last run-on leaves what was measured and cos
 }
 
 TEST_CASE("The window DEM stays stable in the hard cases", "[window_dem]") {
-  WindowDem w(SandAndMachine{}, quick_settings());
+  // With either shape stand-in: silica as spheres (the default) or as rigid dimers.
+  WindowSettings s = quick_settings();
+  s.silica_dimer_length = GENERATE(0.0, 1.214);
+  INFO("silica_dimer_length " << s.silica_dimer_length);
+  WindowDem w(SandAndMachine{}, s);
   struct Case {
     const char* name;
     LayerCommands c;

@@ -75,6 +75,9 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
   with("window silica as equal-volume spheres (model version 3)", [](auto& s) { s.silica_sphere_scale = 1.0; });
+  // The other shape stand-in: a rigid dimer as long as the clumps (window_dem.hpp).
+  with("window silica as rigid dimers (1.214 x 0.92 of the clump's diameter)",
+       [](auto& s) { s.silica_dimer_length = firmware::kSilicaClumpLength; });
   // The calibration's silica rolling friction is a fitted choice among candidates from 0.05, the
   // engine's own, to 0.5; their residuals are flat within noise (model version 3 fitted 0.05,
   // version 4 fits 0.4). This point prices the engine's own, no rolling stand-in at all.

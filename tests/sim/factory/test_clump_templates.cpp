@@ -90,10 +90,12 @@ TEST_CASE("The window's silica stand-in is as high as the default sand's clumps 
   // sim/scene/default_scene.toml). If the clump generator or the scene's templates change, this
   // fails and the window's default (and its calibration) must follow. 0.005: the setting is
   // quoted to two decimals.
-  double sum = 0;
+  // Its length, for the dimer stand-in (silica_dimer_length, kSilicaClumpLength), is their
+  // extent along the longest principal axis, averaged the same way; 0.005 as above.
+  double sum = 0, sum_longest = 0;
   for (int v = 0; v < 6; ++v) {
     const ClumpShape c = make_silica_like_clump(15, 1 + std::uint64_t(v));
-    double shortest = 1e9;
+    double shortest = 1e9, longest = 0;
     for (int k = 0; k < 3; ++k) {
       double lo = 1e9, hi = -1e9;
       for (std::size_t i = 0; i < c.element_count(); ++i) {
@@ -101,9 +103,13 @@ TEST_CASE("The window's silica stand-in is as high as the default sand's clumps 
         hi = std::max(hi, c.element_offsets_m[i][k] + c.element_radii_m[i]);
       }
       shortest = std::min(shortest, hi - lo);
+      longest = std::max(longest, hi - lo);
     }
     CHECK(shortest < 1.0);  // every template is flatter than its equal-volume sphere
+    CHECK(longest > 1.0);   // and longer
     sum += shortest / c.equivalent_diameter_m();
+    sum_longest += longest / c.equivalent_diameter_m();
   }
   CHECK(sum / 6 == Approx(recoat::firmware::WindowSettings{}.silica_sphere_scale).margin(0.005));
+  CHECK(sum_longest / 6 == Approx(recoat::firmware::kSilicaClumpLength).margin(0.005));
 }
