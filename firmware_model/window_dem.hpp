@@ -127,7 +127,7 @@ struct WindowSettings {
   // what the sphere does not carry (docs/accuracy.md, "Model version 5"). The clumps' length is
   // kSilicaClumpLength (below). Measured, it is not the default: at the clumps' length the layer's
   // thickness response is flatter, its silica response the wrong way round, and its error over
-  // the design larger than the sphere's, for 1.3-1.45 x the time (docs/accuracy.md, "A dimer for
+  // the design larger than the sphere's, for 1.2-1.33 x the instructions (docs/accuracy.md, "A dimer for
   // the clump"). 0: a sphere. Must lie above silica_sphere_scale and at most twice it (the two
   // spheres overlap or touch).
   double silica_dimer_length = 0.0;
