@@ -156,8 +156,10 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   slot_stamp_.assign(n * kSlots, 0);
   slot_xi_.assign(n * kSlots * 3, 0.0);
   wall_used_.assign(n * kWalls, 0);
+  near_walls_.assign(n, 0);
   wall_xi_.assign(n * kWalls * 3, 0.0);
   next_in_cell_.assign(n, -1);
+  next_mobile_.assign(n, -1);
   for (auto* a : {&built_x_, &built_y_, &built_z_}) a->assign(n, 0.0);
   cell_of_.assign(n, 0);
   remap_.assign(n, -1);
@@ -195,6 +197,7 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   const double top_m = (sand.slot_height_mm + s.feed_height_mm) * 1e-3 + 3 * cell_m_;
   cells_z_ = int(std::ceil((top_m - bottom_m_) / cell_m_)) + 1;
   cell_head_.assign(std::size_t(cells_x_) * cells_y_ * cells_z_, -1);
+  mobile_head_.assign(cell_head_.size(), -1);
   pair_i_.assign(n * 10, 0);
   pair_j_.assign(n * 10, 0);
 
@@ -376,12 +379,23 @@ void WindowDem::sort_tile() noexcept {
 
 void WindowDem::build_grid(double y_blade) noexcept {
   std::fill(cell_head_.begin(), cell_head_.end(), -1);
+  std::fill(mobile_head_.begin(), mobile_head_.end(), -1);
   grid_y0_ = y_blade - behind_m_;
   for (int i = count_ - 1; i >= 0; --i) {  // backwards, so each cell lists ascending indices
     const int c = cell_index(x_[i], y_[i], z_[i]);
     cell_of_[i] = c;
-    next_in_cell_[i] = cell_head_[c];
-    cell_head_[c] = i;
+    link_into_cell(i, c);
+  }
+}
+
+// Every sphere is in its cell's list, a mobile one in its cell's mobile list too, both at the head
+// (so the mobile list is the full one with the fixed spheres left out, in the same order).
+void WindowDem::link_into_cell(int i, int c) noexcept {
+  next_in_cell_[i] = cell_head_[c];
+  cell_head_[c] = i;
+  if (state_[i] == kMobile) {
+    next_mobile_[i] = mobile_head_[c];
+    mobile_head_[c] = i;
   }
 }
 
@@ -454,8 +468,7 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
       vz_[i] = -kPourSpeed_m_s;
       const int c = cell_index(x_[i], y_[i], z_[i]);
       cell_of_[i] = c;
-      next_in_cell_[i] = cell_head_[c];
-      cell_head_[c] = i;
+      link_into_cell(i, c);
     }
   }
 }
@@ -464,7 +477,9 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
 // neighbour cells only the "forward" half (dz > 0, or dz = 0 and dy > 0, or dz = dy = 0 and
 // dx > 0) is searched, with every sphere in it (the usual half-shell stencil, e.g. Allen &
 // Tildesley 2017, §5.3.2). Pairs are stored lower index first, the order the springs use.
-// Two fixed spheres exert nothing on each other and are not listed.
+// Two fixed spheres exert nothing on each other and are not listed: from a fixed sphere only the
+// cells' mobile lists are searched (the full lists less the fixed, in the same order, so the
+// pairs come out as they did when the fixed were searched and skipped).
 void WindowDem::find_pairs() noexcept {
   pairs_ = 0;
   for (int i = 0; i < count_; ++i) {
@@ -479,6 +494,8 @@ void WindowDem::find_pairs() noexcept {
     const int c = cell_of_[i];
     const int cx = c % cells_x_, cy = (c / cells_x_) % cells_y_, cz = c / (cells_x_ * cells_y_);
     const bool fixed_i = state_[i] != kMobile;
+    const int* head = fixed_i ? mobile_head_.data() : cell_head_.data();
+    const int* next = fixed_i ? next_mobile_.data() : next_in_cell_.data();
     const double xi = x_[i], yi = y_[i], zi = z_[i], ri = radius_[i] + skin_m_;
     for (int dz = 0; dz <= 1; ++dz) {
       const int nz = cz + dz;
@@ -489,9 +506,8 @@ void WindowDem::find_pairs() noexcept {
         for (int dx = (dz == 0 && dy == 0 ? 0 : dx_lo); dx <= dx_hi; ++dx) {
           const bool own_cell = dz == 0 && dy == 0 && dx == 0;
           const int nx = (cx + dx + cells_x_) % cells_x_;
-          for (int j = cell_head_[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next_in_cell_[j]) {
+          for (int j = head[(nz * cells_y_ + ny) * cells_x_ + nx]; j >= 0; j = next[j]) {
             if (own_cell && j <= i) continue;
-            if (fixed_i && state_[j] != kMobile) continue;
             const double ddx = nearest_image(xi - x_[j], width_m_);
             const double ddy = yi - y_[j], ddz = zi - z_[j], rr = ri + radius_[j];
             if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
@@ -513,7 +529,8 @@ void WindowDem::find_pairs() noexcept {
 
 // Slot of the tangential spring of pair (i, j), i < j: the one that was in contact last step,
 // or a free one claimed (zeroed). A slot not touched last step is free: its contact ended (so
-// no per-step clearing pass is needed).
+// no per-step clearing pass is needed). (Keeping each listed pair's last slot to try before the
+// scan cost 3.7 % more instructions a layer than the scan, which mostly ends in a slot or two.)
 double* WindowDem::pair_spring(int i, int j) noexcept {
   const std::size_t base = std::size_t(i) * kSlots;
   int free_slot = -1;
@@ -535,6 +552,38 @@ double* WindowDem::pair_spring(int i, int j) noexcept {
   double* xi = &slot_xi_[(base + free_slot) * 3];
   xi[0] = xi[1] = xi[2] = 0;
   return xi;
+}
+
+// (dy, dz) from wall w's closest point to sphere i's centre.
+inline void WindowDem::wall_offset(int i, int w, const Recoater& rc, double& dy, double& dz) const noexcept {
+  const double edge = 0;  // the blade's lower edge
+  if (w == kBlade) {
+    blade_offset(y_[i], z_[i], rc.y_front - sand_.blade_thickness_mm * 1e-3, rc.y_front, edge, dy, dz);
+  } else if (w == kFrontWall) {
+    plate_offset(y_[i], z_[i], rc.y_front + sand_.slot_width_mm * 1e-3, sand_.slot_height_mm * 1e-3, dy, dz);
+  } else {
+    dy = 0;
+    dz = z_[i] - platform_z_;
+  }
+}
+
+// Which walls each mobile sphere may touch before the list is built again: those closer than
+// its radius plus the margin, its own move (under the skin: list_may_miss_contact) and the
+// walls' (wall_margin_m_). A wall skipped is one the sphere is apart from, as the full test would
+// find: the same forces, the same bits.
+void WindowDem::mark_near_walls(const Recoater& rc) noexcept {
+  for (int i = 0; i < count_; ++i) {
+    std::uint8_t mask = 0;
+    if (state_[i] == kMobile) {
+      const double reach = radius_[i] + wall_margin_m_;
+      for (int w = 0; w < kWalls; ++w) {
+        double dy = 0, dz = 0;
+        wall_offset(i, w, rc, dy, dz);
+        if (dy * dy + dz * dz < reach * reach) mask |= std::uint8_t(1u << w);
+      }
+    }
+    near_walls_[i] = mask;
+  }
 }
 
 void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
@@ -579,26 +628,19 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
   }
 
   // Machine walls: the blade, the hopper's front wall, the platform. The walls move (the pass
-  // and the vibration) along y only; they do not spin.
-  const double edge = 0;  // the blade's lower edge
+  // and the vibration) along y only; they do not spin. Only the walls a sphere was near at the
+  // list's build are tried (mark_near_walls): the others cannot reach it before the next build.
   for (int i = 0; i < count_; ++i) {
-    if (state_[i] != kMobile) continue;
+    if (state_[i] != kMobile || near_walls_[i] == 0) continue;
     const double r = radius_[i];
     const double m = mass_[i];
     for (int w = 0; w < kWalls; ++w) {
+      if (!(near_walls_[i] & (1u << w))) continue;
       double dy = 0, dz = 0;
+      wall_offset(i, w, rc, dy, dz);
       V3 wall_v(0, 0, 0);
+      if (w != kPlatform) wall_v.y() = rc.vy;
       const contact::PairLaw<double>* law = &steel_law_;
-      if (w == kBlade) {
-        blade_offset(y_[i], z_[i], rc.y_front - sand_.blade_thickness_mm * 1e-3, rc.y_front, edge, dy, dz);
-        wall_v.y() = rc.vy;
-      } else if (w == kFrontWall) {
-        plate_offset(y_[i], z_[i], rc.y_front + sand_.slot_width_mm * 1e-3, sand_.slot_height_mm * 1e-3, dy, dz);
-        wall_v.y() = rc.vy;
-      } else {
-        dy = 0;
-        dz = z_[i] - platform_z_;
-      }
       const std::size_t ws = std::size_t(i) * kWalls + w;
       const double dist2 = dy * dy + dz * dz;
       if (dist2 >= r * r || dist2 <= 0) {  // apart (most spheres, most walls): no square root
@@ -860,6 +902,17 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   thickness_m_ = c.thickness_mm * 1e-3;
   silica_number_fraction_ = silica_number_fraction(sand_, c.silica_mass_fraction);
 
+  // The walls' fastest speed this layer (cruise plus vibration, A w), for mark_near_walls: a list
+  // lasts at most kRebuildSteps steps. (1.001: rounding.)
+  {
+    double wall_speed = 0;
+    for (int s = 0; s < c.segment_count; ++s) {
+      const CommandSegment& g = c.segments[s];
+      wall_speed = std::max(wall_speed, std::abs(g.speed_mm_s) * 1e-3 + 2 * kPi * g.frequency_Hz * g.amplitude_mm * 1e-3);
+    }
+    wall_margin_m_ = 1.001 * (skin_m_ + wall_speed * double(kRebuildSteps) * dt_);
+  }
+
   // The substrate: this core's previous deposit dropped by h, or the rough floor.
   count_ = 0;
   const bool on_previous = c.substrate == Substrate::previous_layer && have_previous_deposit_;
@@ -911,6 +964,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       build_grid(rc.y_front);
       if (pile_drop_y_ == kNoPileDrop) feed(rc.y_front, rc.vy);
       find_pairs();
+      mark_near_walls(rc);
       list_valid_ = true;
       built_at_ = steps;
     }

@@ -244,6 +244,7 @@ class WindowDem {
   void sort_tile() noexcept;
   int cell_index(double x, double y, double z) const noexcept;
   void build_grid(double y_blade) noexcept;
+  void link_into_cell(int i, int c) noexcept;
   bool overlaps_any(double x, double y, double z, double r) const noexcept;
   void feed(double y_front, double vy_recoater) noexcept;
   void find_pairs() noexcept;
@@ -254,6 +255,8 @@ class WindowDem {
     return std::sqrt(max_move2_) + std::sqrt(second_move2_) >= skin_m_;
   }
   double* pair_spring(int i, int j) noexcept;
+  void wall_offset(int i, int w, const Recoater& recoater, double& dy, double& dz) const noexcept;
+  void mark_near_walls(const Recoater& recoater) noexcept;
   void compute_forces(const Recoater& recoater, double dt) noexcept;
   void integrate(double dt) noexcept;
   // Grains behind the freeze line stop moving; behind the drop line they are measured and
@@ -289,10 +292,16 @@ class WindowDem {
   std::vector<std::uint64_t> slot_stamp_;  // step_ of the slot's last contact
   std::vector<double> slot_xi_;
   std::vector<std::uint8_t> wall_used_;
+  // Per sphere, a bit per wall it may touch before the next list build (mark_near_walls); the
+  // margin: the skin (a sphere's own move) plus the farthest a wall can move in kRebuildSteps
+  // steps at this layer's fastest commands (set per run).
+  std::vector<std::uint8_t> near_walls_;
+  double wall_margin_m_ = 0;
   std::vector<double> wall_xi_;
   std::vector<int> remap_;
-  // Cell grid moving with the blade (x periodic).
+  // Cell grid moving with the blade (x periodic): each cell's spheres, and its mobile ones.
   std::vector<int> cell_head_, next_in_cell_, cell_of_;
+  std::vector<int> mobile_head_, next_mobile_;
   int cells_x_ = 0, cells_y_ = 0, cells_z_ = 0;
   double cell_m_ = 0, cell_x_m_ = 0, width_m_ = 0, grid_y0_ = 0;
   double active_m_ = 0;  // this segment's active stretch: its speed x active_behind_ms
