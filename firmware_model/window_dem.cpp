@@ -65,6 +65,9 @@ inline double nearest_image(double dx, double W) {
   return dx;
 }
 
+// x brought back into [0, W) after a move of less than W.
+inline double wrapped_x(double x, double W) { return x < 0 ? x + W : (x >= W ? x - W : x); }
+
 // Mass fraction to number fraction, both sands having the same size distribution.
 double silica_number_fraction(const SandAndMachine& sand, double mass_fraction) {
   const double ns = mass_fraction / sand.silica_density_kg_m3, nc = (1 - mass_fraction) / sand.ceramsite_density_kg_m3;
@@ -294,9 +297,8 @@ int WindowDem::add_dimer(double x, double y, double z, double d, const double u[
     return -1;
   }
   const double r = 0.5 * d * dimer_width_, h = r * dimer_half_sep_per_radius_;
-  auto wrap = [&](double v) { return v < 0 ? v + width_m_ : (v >= width_m_ ? v - width_m_ : v); };
-  const int a = add_sphere(wrap(x + h * u[0]), y + h * u[1], z + h * u[2], r, kSilica, kMobile);
-  const int b = add_sphere(wrap(x - h * u[0]), y - h * u[1], z - h * u[2], r, kSilica, kMobile);
+  const int a = add_sphere(wrapped_x(x + h * u[0], width_m_), y + h * u[1], z + h * u[2], r, kSilica, kMobile);
+  const int b = add_sphere(wrapped_x(x - h * u[0], width_m_), y - h * u[1], z - h * u[2], r, kSilica, kMobile);
   const double M = mass_[a] + mass_[b];  // each sphere was given half the clump's mass
   // Inertia as of two equal spheres of half the mass each at +-h from the centre (the lens they
   // share is counted twice; the mass is right, its spread slightly too far out).
@@ -451,9 +453,7 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
       const double u[3] = {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
       const double rs = r * dimer_width_, h = rs * dimer_half_sep_per_radius_;
       z = z_top - (rs + h * std::abs(cos_t)) - z_draw * 0.5 * d_max;
-      double xa = x + h * u[0], xb = x - h * u[0];
-      xa += xa < 0 ? width_m_ : (xa >= width_m_ ? -width_m_ : 0.0);
-      xb += xb < 0 ? width_m_ : (xb >= width_m_ ? -width_m_ : 0.0);
+      const double xa = wrapped_x(x + h * u[0], width_m_), xb = wrapped_x(x - h * u[0], width_m_);  // as add_dimer places them
       if (overlaps_any(xa, y + h * u[1], z + h * u[2], rs) || overlaps_any(xb, y - h * u[1], z - h * u[2], rs)) continue;
       first = add_dimer(x, y, z, d, u);
       n = 2;
@@ -718,9 +718,8 @@ void WindowDem::integrate_dimer(int a, double dt) noexcept {
   step_rigid_dimer(body, F, T, inv_mass_[a], inv_inertia_[a], inv_inertia_[b], dt);
   const V3& c = body.centre;
   const V3 arm = h * body.axis, spin = body.angular_velocity.cross(arm);
-  auto wrap = [&](double v) { return v < 0 ? v + width_m_ : (v >= width_m_ ? v - width_m_ : v); };
-  x_[a] = wrap(c.x() + arm.x()); y_[a] = c.y() + arm.y(); z_[a] = c.z() + arm.z();
-  x_[b] = wrap(c.x() - arm.x()); y_[b] = c.y() - arm.y(); z_[b] = c.z() - arm.z();
+  x_[a] = wrapped_x(c.x() + arm.x(), width_m_); y_[a] = c.y() + arm.y(); z_[a] = c.z() + arm.z();
+  x_[b] = wrapped_x(c.x() - arm.x(), width_m_); y_[b] = c.y() - arm.y(); z_[b] = c.z() - arm.z();
   const V3& vc = body.velocity;
   vx_[a] = vc.x() + spin.x(); vy_[a] = vc.y() + spin.y(); vz_[a] = vc.z() + spin.z();
   vx_[b] = vc.x() - spin.x(); vy_[b] = vc.y() - spin.y(); vz_[b] = vc.z() - spin.z();
