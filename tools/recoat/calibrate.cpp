@@ -89,6 +89,9 @@ const std::vector<DesignSweep> kDesign = {
     {"validation_2", "180", "0.4", "0.31", "0.05"},
     {"validation_3", "130", "0.45", "0.30", "0.08"},
     {"validation_4", "190", "0.15", "0.24", "0.03"},
+    // The 2^3 corners of speed x silica x thickness (2026-12-21): the grid moves one command at
+    // a time, the four points above move all a little; these move three at once to the edges.
+    {"validation_corners", "120,200", "0.1,0.5", "0.22,0.34", "0.05"},
 };
 
 // --quick: seven points (the fewest fit_calibration takes: the six terms of the fitted tier and
