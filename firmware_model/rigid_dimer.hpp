@@ -7,7 +7,8 @@
 // Poole & Safko, Classical Mechanics, 3rd ed. 2002, §5.6), then the centre and the axis moved.
 // The axis turns by dt w x u and is normalised, so the body's length stays exact; it turns by
 // atan(|w| dt) for |w| dt, a relative error of (|w| dt)^2 / 3: 5e-4 for a grain rolling at
-// 0.3 m/s (w about 4 400 rad/s at the window's 8.6 us step, |w| dt 0.04).
+// 0.3 m/s (an estimate: w = v / r about 4 400 rad/s, at the window's 8.4 us dimer step |w| dt
+// 0.04).
 #pragma once
 
 #include "firmware_model/contact/hertz_mindlin.hpp"

@@ -94,9 +94,7 @@ std::uint64_t WindowSettings::hash() const {
     for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
   };
   for (const WindowSettingField& f : kWindowSettingFields) {
-    // A setting added after calibrations were shipped enters only when it is on, so that a
-    // calibration made before it existed still holds for the defaults.
-    if (f.member == &WindowSettings::silica_dimer_length && silica_dimer_length == 0) continue;
+    if (f.added_later() && this->*f.member == f.absent) continue;  // as before the field existed
     mix(&(this->*f.member), sizeof(double));
   }
   mix(&capacity, sizeof capacity);
@@ -220,7 +218,6 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     // either sphere meets at least the body's effective mass along the normal,
     // 1 / (1/M + h^2 / I_perp) (the lever arm's part across n is at most h), with I_perp as
     // set in add_dimer; as a density over one sphere's volume that is rho / 2k^3 x 2 x that / M.
-    dimer_width_ = k;
     dimer_half_sep_per_radius_ = (s.silica_dimer_length - k) / k;
     volume_factor_[kSilica] = 1 / (2 * k * k * k);
     const double h2 = dimer_half_sep_per_radius_ * dimer_half_sep_per_radius_;  // (h / r)^2
@@ -296,7 +293,7 @@ int WindowDem::add_dimer(double x, double y, double z, double d, const double u[
     overflow_ = true;
     return -1;
   }
-  const double r = 0.5 * d * dimer_width_, h = r * dimer_half_sep_per_radius_;
+  const double r = 0.5 * d * settings_.silica_sphere_scale, h = r * dimer_half_sep_per_radius_;
   const int a = add_sphere(wrapped_x(x + h * u[0], width_m_), y + h * u[1], z + h * u[2], r, kSilica, kMobile);
   const int b = add_sphere(wrapped_x(x - h * u[0], width_m_), y - h * u[1], z - h * u[2], r, kSilica, kMobile);
   const double M = mass_[a] + mass_[b];  // each sphere was given half the clump's mass
@@ -451,7 +448,7 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
       // in the band as a sphere's would be.
       const double cos_t = 2 * uniform() - 1, phi = 2 * kPi * uniform(), sin_t = std::sqrt(1 - cos_t * cos_t);
       const double u[3] = {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
-      const double rs = r * dimer_width_, h = rs * dimer_half_sep_per_radius_;
+      const double rs = r * settings_.silica_sphere_scale, h = rs * dimer_half_sep_per_radius_;
       z = z_top - (rs + h * std::abs(cos_t)) - z_draw * 0.5 * d_max;
       const double xa = wrapped_x(x + h * u[0], width_m_), xb = wrapped_x(x - h * u[0], width_m_);  // as add_dimer places them
       if (overlaps_any(xa, y + h * u[1], z + h * u[2], rs) || overlaps_any(xb, y - h * u[1], z - h * u[2], rs)) continue;
@@ -631,6 +628,7 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
   // and the vibration) along y only; they do not spin. Only the walls a sphere was near at the
   // list's build are tried (mark_near_walls): the others cannot reach it before the next build.
   for (int i = 0; i < count_; ++i) {
+    // (A sphere frozen since the build, by the retire at a segment's end, keeps its mask.)
     if (state_[i] != kMobile || near_walls_[i] == 0) continue;
     const double r = radius_[i];
     const double m = mass_[i];

@@ -154,10 +154,15 @@ inline constexpr double kSilicaClumpLength = 1.214;
 
 // The real-valued settings by name, in one list: the hash, the calibration file and the command
 // line's --window all walk it, so that a field is added in one place. (capacity and seed, an int
-// and an unsigned, are named beside it by each.)
+// and an unsigned, are named beside it by each.) A field added after calibrations were shipped
+// names the value that means "as before it existed" (`absent`): at that value it is left out of
+// the hash, and a calibration file without it reads as that value, so older calibrations still
+// hold for the defaults. NaN: a field every file has.
 struct WindowSettingField {
   const char* name;
   double WindowSettings::*member;
+  double absent = std::numeric_limits<double>::quiet_NaN();
+  bool added_later() const { return !std::isnan(absent); }
 };
 inline constexpr std::array<WindowSettingField, 15> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
@@ -174,7 +179,7 @@ inline constexpr std::array<WindowSettingField, 15> kWindowSettingFields = {{
     {"prefeed_s", &WindowSettings::prefeed_s},
     {"silica_sphere_scale", &WindowSettings::silica_sphere_scale},
     {"drop_pile_after_mm", &WindowSettings::drop_pile_after_mm},
-    {"silica_dimer_length", &WindowSettings::silica_dimer_length},
+    {"silica_dimer_length", &WindowSettings::silica_dimer_length, 0.0},  // 2026-12-21; 0: spheres
 }};
 
 // What one run of the window measured.
@@ -284,7 +289,7 @@ class WindowDem {
   // 1 / I about an axis across the dimer, the tail's 1 / I about its own axis.
   std::vector<std::uint8_t> body_;
   bool dimers_ = false;
-  double dimer_width_ = 1, dimer_half_sep_per_radius_ = 0;  // width / d_eq; h / r
+  double dimer_half_sep_per_radius_ = 0;  // h / r (the width / d_eq is silica_sphere_scale)
   double grain_extent_max_m_ = 0;  // the longest grain's length (the feed's margins)
   int count_ = 0;
   // Contact history: per sphere, kSlots springs of pairs with a partner of higher index.

@@ -133,9 +133,11 @@ struct Reader {
     const std::string p = "window_settings";
     firmware::WindowSettings s;
     for (const auto& f : firmware::kWindowSettingFields) {
-      // A file written before the dimer stand-in existed has no silica_dimer_length: its
-      // silica were spheres, 0 (and the settings hash leaves a 0 out, so it still matches).
-      if (f.member == &firmware::WindowSettings::silica_dimer_length && j.is_object() && !j.contains(f.name)) continue;
+      // A file written before a field existed (WindowSettingField::absent) reads as without it.
+      if (f.added_later() && j.is_object() && !j.contains(f.name)) {
+        s.*f.member = f.absent;
+        continue;
+      }
       s.*f.member = real(j, f.name, p);
     }
     s.capacity = int(integer(j, "capacity", p));

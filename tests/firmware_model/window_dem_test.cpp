@@ -145,9 +145,10 @@ TEST_CASE("Silica dimers stay rigid, and a layer of them is the same bits twice"
 TEST_CASE("A silica stand-in keeps its clump's mass, so its Rayleigh time goes as k^-1/2", "[window_dem]") {
   // Rayleigh time ~ R sqrt(rho / G) (PHYSICS.md section 3). A stand-in of scale k has radius k R
   // and the clump's mass, so density rho / k^3: its Rayleigh time is k^-1/2 that of the
-  // equal-volume sphere. Above k = 1 it is the smallest grain's and sets the step; below 1 the
-  // ceramsite's does (denser, so longer than silica's at k = 1: sqrt(3030 / 2650)). Relative
-  // 1e-12: the same formula, rounding only.
+  // equal-volume sphere. Above k = 0.875, where k^-1/2 reaches the ceramsite's sqrt(3030 / 2650)
+  // (denser, so longer than silica's at k = 1), the stand-in's is the shorter and sets the step
+  // (so at the default 0.92 too); below it the ceramsite's does. Relative 1e-12: the same
+  // formula, rounding only.
   WindowSettings s = quick_settings();
   s.silica_sphere_scale = 1.0;  // the equal-volume sphere
   const double dt1 = WindowDem(SandAndMachine{}, s).time_step_s();

@@ -240,6 +240,20 @@ TEST_CASE("A calibration fitted for other window settings is refused, naming bot
     CHECK_THAT(refusal(old_path, in.settings), Catch::Contains("window_mean_maps[0].runs' = 9"));
   }
 
+  // A file written before a window setting existed (silica_dimer_length, 2026-12-21) reads as
+  // without it: the field takes its `absent` value (0, spheres), which the hash leaves out, so
+  // the file still matches the defaults; the same key present and on does not hash alike.
+  {
+    REQUIRE(in.settings.silica_dimer_length == 0);
+    const std::string old_path = dir.file("before_dimers.json");
+    write_calibration_file(old_path, in);
+    edit_json(old_path, [](nlohmann::json& j) { j["window_settings"].erase("silica_dimer_length"); });
+    const CalibrationRecord old_file = read_calibration_file(old_path, in.settings);
+    CHECK(old_file.settings.silica_dimer_length == 0);
+    edit_json(old_path, [](nlohmann::json& j) { j["window_settings"]["silica_dimer_length"] = 1.214; });
+    CHECK_THAT(refusal(old_path, in.settings), Catch::Contains("do not hash"));
+  }
+
   // Settings edited by hand so that they no longer hash to the file's hash are refused too.
   edit_json(path, [](nlohmann::json& j) { j["window_settings"]["width_mm"] = 0.9; });
   CHECK_THAT(refusal(path, in.settings), Catch::Contains("do not hash"));
