@@ -201,6 +201,11 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   mobile_head_.assign(cell_head_.size(), -1);
   pair_i_.assign(n * 10, 0);
   pair_j_.assign(n * 10, 0);
+  pair_gap_m_.assign(n * 10, 0.0);
+  near_i_.assign(n * 10, 0);
+  near_j_.assign(n * 10, 0);
+  reach_m_.assign(n, 0.0);
+  reach2_m2_.assign(n, 0.0);
 
   // Time step: a fraction of the Rayleigh time of the smallest (scaled) grain at the softened
   // modulus (PHYSICS.md §3; the same rule as the full engine).
@@ -479,6 +484,8 @@ void WindowDem::feed(double y_front, double vy_recoater) noexcept {
 // pairs come out as they did when the fixed were searched and skipped).
 void WindowDem::find_pairs() noexcept {
   pairs_ = 0;
+  near_pairs_ = 0;
+  near_stale_ = true;  // none selected yet
   for (int i = 0; i < count_; ++i) {
     built_x_[i] = x_[i];
     built_y_[i] = y_[i];
@@ -507,7 +514,8 @@ void WindowDem::find_pairs() noexcept {
             if (own_cell && j <= i) continue;
             const double ddx = nearest_image(xi - x_[j], width_m_);
             const double ddy = yi - y_[j], ddz = zi - z_[j], rr = ri + radius_[j];
-            if (ddx * ddx + ddy * ddy + ddz * ddz >= rr * rr) continue;
+            const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
+            if (d2 >= rr * rr) continue;
             const int lo = std::min(i, j), hi = std::max(i, j);
             if (hi == lo + 1 && body_[lo] == kDimerLead) continue;  // a dimer's own two spheres
             if (pairs_ >= cap) {
@@ -516,6 +524,7 @@ void WindowDem::find_pairs() noexcept {
             }
             pair_i_[pairs_] = lo;
             pair_j_[pairs_] = hi;
+            pair_gap_m_[pairs_] = std::sqrt(d2) - (rr - skin_m_);
             ++pairs_;
           }
         }
@@ -583,6 +592,48 @@ void WindowDem::mark_near_walls(const Recoater& rc) noexcept {
   }
 }
 
+// The listed pairs that can touch until some sphere moves beyond its reach: a sphere's reach is
+// its move since the build plus a margin (an eighth of the skin, so that a selection lasts a few
+// steps); a pair whose gap at the build is larger than its two spheres' reaches cannot touch
+// before then. A pair is left out only when apart by more than 1e-12 m beyond that, far above the
+// rounding of the distances (about 1e-19 m), so the force loop skips only pairs it would have
+// found apart: the same bits as looking at every listed pair.
+void WindowDem::select_near_pairs() noexcept {
+  const double margin = 0.125 * skin_m_;
+  for (int i = 0; i < count_; ++i) {
+    const double mx = nearest_image(x_[i] - built_x_[i], width_m_);
+    const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
+    const double reach = std::sqrt(mx * mx + my * my + mz * mz) + margin;
+    reach_m_[i] = reach;
+    reach2_m2_[i] = reach * reach;
+  }
+  int n = 0;
+  for (int k = 0; k < pairs_; ++k) {
+    const int i = pair_i_[k], j = pair_j_[k];
+    near_i_[n] = i;
+    near_j_[n] = j;
+    n += pair_gap_m_[k] <= reach_m_[i] + reach_m_[j] + 1e-12;
+  }
+  near_pairs_ = n;
+  near_stale_ = false;
+}
+
+// The near list is the pair list less the skipped, in order: walk both.
+void WindowDem::audit_near_pairs() noexcept {
+  int p = 0;
+  for (int k = 0; k < pairs_; ++k) {
+    const int i = pair_i_[k], j = pair_j_[k];
+    if (p < near_pairs_ && near_i_[p] == i && near_j_[p] == j) {
+      ++p;
+      continue;
+    }
+    ++near_audit_.skipped;
+    const double dx = nearest_image(x_[j] - x_[i], width_m_), dy = y_[j] - y_[i], dz = z_[j] - z_[i];
+    const double rr = radius_[i] + radius_[j];
+    if (dx * dx + dy * dy + dz * dz < rr * rr) ++near_audit_.touching;
+  }
+}
+
 void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
   const double g = sand_.gravity_m_s2;
   for (int i = 0; i < count_; ++i) {
@@ -590,9 +641,11 @@ void WindowDem::compute_forces(const Recoater& rc, double dt) noexcept {
     fz_[i] = -g * mass_[i];
   }
 
-  // Sphere-sphere contacts.
-  for (int k = 0; k < pairs_; ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
+  // Sphere-sphere contacts, among the pairs that can touch (select_near_pairs).
+  if (near_stale_) select_near_pairs();
+  if (audit_near_pairs_) audit_near_pairs();
+  for (int k = 0; k < near_pairs_; ++k) {
+    const int i = near_i_[k], j = near_j_[k];
     const double dx = nearest_image(x_[j] - x_[i], width_m_);
     const V3 d(dx, y_[j] - y_[i], z_[j] - z_[i]);
     const double ri = radius_[i], rj = radius_[j];
@@ -685,6 +738,7 @@ void WindowDem::integrate(double dt) noexcept {
     const double mx = nearest_image(x_[i] - built_x_[i], width_m_);
     const double my = y_[i] - built_y_[i], mz = z_[i] - built_z_[i];
     const double move2 = mx * mx + my * my + mz * mz;
+    if (move2 > reach2_m2_[i]) near_stale_ = true;
     if (move2 > second_move2_) {
       if (move2 > max_move2_) {
         second_move2_ = max_move2_;

@@ -227,6 +227,15 @@ class WindowDem {
   double dimer_separation_error() const noexcept;
   int dimers() const noexcept;  // mobile and frozen dimers in the window now
 
+  // With the audit on, each step also looks at every listed pair the force loop skipped as out
+  // of reach (select_near_pairs) and counts those that touch: they must be none (window_dem_test).
+  struct NearPairAudit {
+    std::uint64_t skipped = 0;  // listed pairs not looked at, summed over the steps
+    std::uint64_t touching = 0;  // of those, pairs in contact: a missed force
+  };
+  void set_near_pair_audit(bool on) noexcept { audit_near_pairs_ = on; }
+  const NearPairAudit& near_pair_audit() const noexcept { return near_audit_; }
+
  private:
   static constexpr int kSlots = 16;              // tangential springs per sphere (partners above it)
   static constexpr int kWalls = 3;               // blade, hopper front wall, platform
@@ -311,9 +320,24 @@ class WindowDem {
   double cell_m_ = 0, cell_x_m_ = 0, width_m_ = 0, grid_y0_ = 0;
   double active_m_ = 0;  // this segment's active stretch: its speed x active_behind_ms
   double behind_m_ = 0, ahead_m_ = 0, bottom_m_ = 0;
-  // Pairs within the Verlet distance at the last list build, i < j.
+  // Pairs within the Verlet distance at the last list build, i < j, and their gaps then
+  // (centre distance less the radii; negative when touching).
   std::vector<int> pair_i_, pair_j_;
+  std::vector<double> pair_gap_m_;
   int pairs_ = 0;
+  // The listed pairs that can touch now, in list order (select_near_pairs): each sphere is given
+  // a reach, its move since the build plus a margin, and a pair whose gap at the build exceeds
+  // its two spheres' reaches is still apart, as long as neither has moved beyond its reach
+  // (integrate watches; then the pairs are selected again). Most listed pairs are apart (95 %
+  // at 160 mm/s) and most spheres move slowly, so the force loop need not look at most pairs.
+  std::vector<int> near_i_, near_j_;
+  std::vector<double> reach_m_, reach2_m2_;  // per sphere, and its square
+  int near_pairs_ = 0;
+  bool near_stale_ = true;
+  void select_near_pairs() noexcept;
+  bool audit_near_pairs_ = false;
+  NearPairAudit near_audit_;
+  void audit_near_pairs() noexcept;
   // Verlet list state.
   std::vector<double> built_x_, built_y_, built_z_;
   double feed_trials_per_step_ = 0, feed_trials_owed_ = 0;

@@ -9,6 +9,8 @@
 //    (engine_failed) or overfill the slab. (At 1000 mm/s the pile cannot follow the blade and
 //    the layer may come out empty, porosity 1: that is the physics, not a failure.)
 //  - The deadline: a run given no time stops at once and says so.
+//  - The force loop looks only at the listed pairs within reach (select_near_pairs): every pair
+//    it skips is apart, on a first layer and on a previous one, with spheres and with dimers.
 #include "firmware_model/window_dem.hpp"
 
 #include <catch2/catch.hpp>
@@ -140,6 +142,32 @@ TEST_CASE("Silica dimers stay rigid, and a layer of them is the same bits twice"
   c.silica_mass_fraction = 0;
   run(a, c);
   REQUIRE(a.dimers() == 0);
+}
+
+TEST_CASE("No listed pair the force loop skips as out of reach is touching", "[window_dem]") {
+  WindowSettings s = quick_settings();
+  s.silica_dimer_length = GENERATE(0.0, kSilicaClumpLength);
+  WindowDem audited(SandAndMachine{}, s), plain(SandAndMachine{}, s);
+  audited.set_near_pair_audit(true);
+  LayerCommands c = commands(200);
+  c.silica_mass_fraction = 0.5;
+  const WindowResult first = run(audited, c);
+  c.layer = 1;
+  c.substrate = Substrate::previous_layer;
+  const WindowResult second = run(audited, c);
+  REQUIRE(first.error == PredictError::none);
+  REQUIRE(second.error == PredictError::none);
+  const auto& audit = audited.near_pair_audit();
+  // Not vacuous: pairs are skipped, more than one a step (at the defaults, 160 mm/s, 43 % of
+  // the listed pairs a step).
+  REQUIRE(audit.skipped > first.steps + second.steps);
+  // A touching pair skipped would be a force left out: none may be.
+  REQUIRE(audit.touching == 0);
+  // The audit only looks: the same bits as without it.
+  LayerCommands c1 = commands(200);
+  c1.silica_mass_fraction = 0.5;
+  const WindowResult p1 = run(plain, c1);
+  REQUIRE(std::memcmp(&p1.porosity, &first.porosity, sizeof(double)) == 0);
 }
 
 TEST_CASE("A silica stand-in keeps its clump's mass, so its Rayleigh time goes as k^-1/2", "[window_dem]") {
