@@ -65,6 +65,11 @@ add_test(NAME tools.merge_engine_seeds_pools_exactly
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/merge_engine_seeds_test.py
                  ${PROJECT_SOURCE_DIR}/tools/recoat/data/calibration.json)
 
+# tools/calibration/engine_profile.py: the mean shape of the engine's profile along the bed
+# (tests/tools/engine_profile_test.py).
+add_test(NAME tools.engine_profile_pools_shapes
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/engine_profile_test.py)
+
 # The bridge across processes over udpm:// in a private network namespace, with the real
 # lcm-logger and lcm-logplayer (tests/bridge/udpm_test.sh); and SIGKILL at 20 random moments
 # (tests/bridge/sigkill_test.sh) on the demo job's log, written at build time.
