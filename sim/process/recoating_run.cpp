@@ -20,6 +20,13 @@
 namespace recoat::sim {
 namespace {
 
+// The most one batch pours: the pouring region filled to the charge's loose solid fraction (the
+// next batch follows when this one has fallen).
+double batch_room_kg(const Engine& engine, const GrainSource& source, const RecoaterLayout& layout) {
+  return layout.settings.sand.charge_solid_fraction * layout.charge_region_at_start.volume_m3() *
+         engine.world().materials.material(source.types().front().material).density_kg_m3;
+}
+
 // Pours up to `missing_kg` of sand into the hopper at its current position as a loose cloud
 // falling at the pour speed (RSA placement, insertion.hpp). Returns what was placed.
 InsertionReport pour(Engine& engine, GrainSource& source, const RecoaterLayout& layout, double missing_kg,
@@ -32,13 +39,9 @@ InsertionReport pour(Engine& engine, GrainSource& source, const RecoaterLayout& 
   settings.region.hi_m = layout.charge_region_at_start.hi_m + shift;
   settings.velocity_m_s = Vec3(0, 0, -layout.settings.sand.pour_speed_m_s);
   settings.max_attempts_per_body = 200;
-  // A batch fills the region only to the charge's loose solid fraction; the next batch follows
-  // when this one has fallen.
-  const double room_kg = layout.settings.sand.charge_solid_fraction * settings.region.volume_m3() *
-                         engine.world().materials.material(source.types().front().material).density_kg_m3;
   InsertionTarget target;
   target.kind = InsertionTarget::Kind::mass;
-  target.value = std::min(missing_kg, room_kg);
+  target.value = std::min(missing_kg, batch_room_kg(engine, source, layout));
   return insert_at_once(engine, source, settings, target);
 }
 
@@ -96,6 +99,26 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
     charged_bodies += r.bodies;
   };
 
+  // The first charge is poured a batch every pour interval until shortly before the first pass
+  // (the loop below). A charge that even full batches cannot pour in that time is refused here,
+  // before the run, rather than run on less sand than asked.
+  const double pour_interval_s = 1e-3;  // a batch falls clear of the pouring region in ~1 ms
+  const double first_pass_s = layout.layers.front().pass_start_s;
+  const double pour_until_s = first_pass_s - 2e-3;
+  {
+    const double batches = pour_until_s > 0 ? std::ceil(pour_until_s / pour_interval_s) : 0;
+    const double most_kg = batches * batch_room_kg(engine, source, layout);
+    if (p.sand.charge_kg > most_kg)
+      throw SceneError(s.where("process.sand.charge_mg"), "process.sand.charge_mg",
+                       "a charge of " + fmt(p.sand.charge_kg * 1e6) + " mg cannot be poured before the first pass: " +
+                           fmt(batches, 3) + " batches (one every " + fmt(pour_interval_s * 1e3) + " ms until " +
+                           fmt(pour_until_s * 1e3) + " ms) of at most " +
+                           fmt(batch_room_kg(engine, source, layout) * 1e6) +
+                           " mg each hold " + fmt(most_kg * 1e6) +
+                           " mg; lengthen process.timing.settle_before_first_pass_s or lower the charge");
+  }
+  bool first_charge_checked = false;
+
   LayerMeasureSettings measure;
   measure.region = layout.measure_region();
   measure.profile_cells_along_y = p.measure.profile_cells;
@@ -111,7 +134,6 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
   const std::uint64_t every = built.output.every_steps;
 
   const double dt = world.dt_s;
-  const double pour_interval_s = 1e-3;           // a batch falls clear of the pouring region in ~1 ms
   double next_pour_s = 0;
   std::size_t next_layer = 0;
   bool topped_up_at_start = true;                // the first charge is poured before the first pass
@@ -129,10 +151,25 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
   while (world.time_s + 0.5 * dt < layout.end_time_s) {
     const double t_next = world.time_s + dt;
     // The first charge, poured in batches until shortly before the first pass.
-    const double first_pass = layout.layers.front().pass_start_s;
-    if (world.time_s >= next_pour_s && world.time_s < first_pass - 2e-3) {
+    if (world.time_s >= next_pour_s && world.time_s < pour_until_s) {
       pour_batch("charge");
       next_pour_s += pour_interval_s;
+    }
+    if (!first_charge_checked && world.time_s >= pour_until_s) {
+      // The charge can still come out short (the check before the run counts full batches): the
+      // run goes on with what was poured, and says so.
+      first_charge_checked = true;
+      result.first_charge_kg = charged_kg;
+      const double grain_kg = account_mass(world, layout, charged_kg, charged_bodies).largest_grain_kg;
+      if (charged_kg < p.sand.charge_kg - std::max(0.01 * p.sand.charge_kg, grain_kg)) {
+        // A batch finds room only where the one before has fallen clear, and none once the
+        // hopper is full up to the pouring region: which of the two it was, the run cannot tell.
+        const std::string w = "the first charge is " + fmt(charged_kg * 1e6) + " mg of the " +
+                              fmt(p.sand.charge_kg * 1e6) + " mg asked (process.sand.charge_mg): the pour could not place more before the first pass at " +
+                              fmt(first_pass_s * 1e3) + " ms; lengthen process.timing.settle_before_first_pass_s, or lower the charge if the hopper is full";
+        result.warnings.push_back(w);
+        say("warning: " + w);
+      }
     }
     if (next_layer < layout.layers.size() && t_next >= layout.layers[next_layer].measure_s) {
       const int k = int(next_layer);

@@ -46,10 +46,15 @@ struct RecoatingResult {
   double time_step_s = 0;
   std::size_t peak_bodies = 0;
   std::uint64_t neighbour_builds = 0;
+  double first_charge_kg = 0;                        // poured before the first pass (asked: process.sand.charge_mg)
   std::vector<std::string> log;                      // what was chosen and why
+  // What the run did other than asked, each also in the log as "warning: ...": a first charge
+  // short by more than 1 % (or a grain) of process.sand.charge_mg.
+  std::vector<std::string> warnings;
 };
 
-// Throws SceneError for a scene whose [process] section is missing or inconsistent, and
+// Throws SceneError for a scene whose [process] section is missing or inconsistent (among them a
+// charge that even full batches cannot pour before the first pass), and
 // std::runtime_error for an engine failure (divergence), naming the layer and time.
 RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& options = {});
 

@@ -171,7 +171,9 @@ TEST_CASE("a rerun resumes only with the same scene, overrides, axes and seeds",
 TEST_CASE("a run file reads back as written and a wrong or broken one is not taken", "[sweep]") {
   TempDir dir("records");
   const SweepPlan plan = ratio_speed_plan(2);
-  const RunRecord written = fake_record(plan.runs[3], {0.4, 0.42});
+  RunRecord written = fake_record(plan.runs[3], {0.4, 0.42});
+  written.first_charge_kg = 3.25e-6;
+  written.warnings = {"the first charge is 3.25 mg of the 3.5 mg asked"};
   write_run_record(dir.file("r.json"), written);
   CHECK_FALSE(fs::exists(dir.file("r.json.tmp")));
   std::string problem;
@@ -182,6 +184,17 @@ TEST_CASE("a run file reads back as written and a wrong or broken one is not tak
   CHECK(back->layers[1].porosity == 0.42);
   CHECK(back->layers[0].porosity_profile == written.layers[0].porosity_profile);
   CHECK(back->log == written.log);
+  CHECK(back->first_charge_kg == 3.25e-6);
+  CHECK(back->warnings == written.warnings);
+  // A file from before first_charge_kg and warnings were kept reads as none.
+  {
+    nlohmann::json old = run_record_json(written);
+    old.erase("warnings");
+    old["mass"].erase("first_charge_kg");
+    const RunRecord o = run_record_from_json(old, "old.json");
+    CHECK(o.warnings.empty());
+    CHECK(o.first_charge_kg == 0);
+  }
   // Another run's file, a truncated file, no file.
   CHECK_FALSE(read_run_record(dir.file("r.json"), plan.runs[4], &problem));
   CHECK_THAT(problem, Contains("expected p002_seed10"));

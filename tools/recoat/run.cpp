@@ -81,7 +81,10 @@ void run_process_command(const RunOptions& opt, const sim::Scene& scene) {
                {"on_bed_mg", r.mass.on_bed_kg * 1e6},
                {"swept_past_end_mg", r.mass.swept_past_end_kg * 1e6},
                {"elsewhere_mg", r.mass.elsewhere_kg * 1e6},
-               {"largest_grain_mg", r.mass.largest_grain_kg * 1e6}};
+               {"largest_grain_mg", r.mass.largest_grain_kg * 1e6},
+               {"first_charge_mg", r.first_charge_kg * 1e6},
+               {"asked_charge_mg", scene.process->sand.charge_kg * 1e6}};
+  j["warnings"] = r.warnings;
   if (!opt.no_output) {
     std::filesystem::create_directories(ro.output_directory);
     std::ofstream f(ro.output_directory + "/summary.json");
@@ -109,6 +112,7 @@ void run_process_command(const RunOptions& opt, const sim::Scene& scene) {
                 m.bending_strength_MPa);
   std::printf("done: %llu steps, %.4f s simulated in %.1f s wall time\n", (unsigned long long)r.steps,
               r.simulated_time_s, r.wall_time_s);
+  for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
   if (!opt.no_output) std::printf("results in %s\n", ro.output_directory.c_str());
 }
 

@@ -348,6 +348,8 @@ class SweepProgress {
               << ": " << what << " (" << duration_text(end.wall_s) << ")";
     if (done_ < total) std::cerr << "; ~" << duration_text(left) << " left";
     std::cerr << std::endl;
+    if (end.ok && s_.records[run.index])
+      for (const auto& w : s_.records[run.index]->warnings) std::cerr << "  warning: " << w << std::endl;
   }
 
  private:

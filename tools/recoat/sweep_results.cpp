@@ -87,7 +87,9 @@ RunRecord run_record(const SweepRun& run, const sim::RecoatingResult& result) {
   r.wall_time_s = result.wall_time_s;
   r.time_step_s = result.time_step_s;
   r.peak_bodies = result.peak_bodies;
+  r.first_charge_kg = result.first_charge_kg;
   r.log = result.log;
+  r.warnings = result.warnings;
   return r;
 }
 
@@ -107,13 +109,15 @@ nlohmann::json run_record_json(const RunRecord& r) {
                     {"swept_past_end_kg", a.swept_past_end_kg},
                     {"elsewhere_kg", a.elsewhere_kg},
                     {"largest_grain_kg", a.largest_grain_kg},
-                    {"charged_bodies", a.charged_bodies}}},
+                    {"charged_bodies", a.charged_bodies},
+                    {"first_charge_kg", r.first_charge_kg}}},
           {"steps", r.steps},
           {"simulated_time_s", r.simulated_time_s},
           {"wall_time_s", r.wall_time_s},
           {"time_step_s", r.time_step_s},
           {"peak_bodies", r.peak_bodies},
-          {"log", r.log}};
+          {"log", r.log},
+          {"warnings", r.warnings}};
 }
 
 RunRecord run_record_from_json(const nlohmann::json& j, const std::string& where) {
@@ -142,6 +146,9 @@ RunRecord run_record_from_json(const nlohmann::json& j, const std::string& where
   r.time_step_s = number_at(j, "time_step_s", where);
   r.peak_bodies = get_at<std::size_t>(j, "peak_bodies", where);
   r.log = get_at<std::vector<std::string>>(j, "log", where);
+  // Kept since 2026-12-21: a run file from before has neither (and read as none).
+  if (mass.contains("first_charge_kg")) r.first_charge_kg = number_at(mass, "first_charge_kg", mw);
+  if (j.contains("warnings")) r.warnings = get_at<std::vector<std::string>>(j, "warnings", where);
   return r;
 }
 

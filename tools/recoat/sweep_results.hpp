@@ -43,7 +43,9 @@ struct RunRecord {
   double wall_time_s = 0;
   double time_step_s = 0;
   std::size_t peak_bodies = 0;
+  double first_charge_kg = 0;           // 0 in run files written before it was kept (2026-12-21)
   std::vector<std::string> log;
+  std::vector<std::string> warnings;    // sim::RecoatingResult::warnings (none in older files)
 };
 
 RunRecord run_record(const SweepRun& run, const sim::RecoatingResult& result);

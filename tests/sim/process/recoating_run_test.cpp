@@ -1,5 +1,6 @@
 // The recoating process end to end on a small strip: the sand's mass is accounted for over a
-// multi-layer run, and a run is deterministic for its seed and differs across seeds.
+// multi-layer run, a run is deterministic for its seed and differs across seeds, and a first
+// charge that cannot be poured in time is refused or reported.
 //
 // The scene is the built-in default with overrides that make it small enough for the test suite:
 // ceramsite spheres only (silica clumps have smaller element spheres and so a 2.2x smaller time
@@ -72,6 +73,39 @@ TEST_CASE("A short recoating run is deterministic for its seed and differs acros
   CHECK(a.layers[0].particle_volume_mm3 == b.layers[0].particle_volume_mm3);
   CHECK(a.mass.on_bed_kg == b.mass.on_bed_kg);
   CHECK(a.layers[0].particle_volume_mm3 != c.layers[0].particle_volume_mm3);
+  // The strip's 2.5 mg charge is poured in full before the first pass: no warning.
+  CHECK(a.first_charge_kg >= 0.99 * 2.5e-6);
+  CHECK(a.warnings.empty());
+}
+
+TEST_CASE("A charge the pour cannot place before the first pass is refused, or run with a warning", "[process]") {
+  // Even full batches (16 until 16 ms, each the pouring region at the loose solid fraction,
+  // 2.9 mg) cannot pour 1000 mg: refused before the run, naming the key.
+  std::vector<std::string> huge = small_strip(1, 1);
+  huge.push_back("process.sand.charge_mg=1000");
+  try {
+    run_recoating(default_scene(huge));
+    FAIL("a 1000 mg charge was not refused");
+  } catch (const SceneError& e) {
+    CHECK(e.key() == "process.sand.charge_mg");
+    CHECK(std::string(e.what()).find("cannot be poured before the first pass") != std::string::npos);
+  }
+  // With no settling before the first pass a batch finds little room (the one before is still
+  // falling through the region): 10 mg comes out near 7.5 (seed 1). The run goes on with it and
+  // says what it poured, in its warnings and in its log.
+  std::vector<std::string> hurried = small_strip(1, 1);
+  hurried.push_back("process.sand.charge_mg=10");
+  hurried.push_back("process.timing.settle_before_first_pass_s=0");
+  const RecoatingResult r = run_recoating(default_scene(hurried));
+  INFO("first charge " << r.first_charge_kg * 1e6 << " mg");
+  CHECK(r.first_charge_kg < 0.99 * 10e-6);
+  CHECK(r.first_charge_kg > 0);
+  REQUIRE(r.warnings.size() == 1);
+  CHECK(r.warnings[0].find("mg of the 10 mg asked (process.sand.charge_mg)") != std::string::npos);
+  bool logged = false;
+  for (const auto& line : r.log) logged = logged || line == "warning: " + r.warnings[0];
+  CHECK(logged);
+  REQUIRE(r.layers.size() == 1);
 }
 
 TEST_CASE("The recoater's timetable: passes at the set speed, a return to the start, the platform drops", "[process]") {
