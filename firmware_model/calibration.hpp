@@ -38,7 +38,10 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     6, was 4.5), with the Verlet skin at 0.35 of the largest diameter (was 0.25): about what a
 //     layer cost at 6, and one run 1.64 / 2.46 pp rms from the engine on the grid / held out
 //     where 6 was 1.79 / 2.68 (docs/accuracy.md, "Model version 7").
-inline constexpr int kRealtimeModelVersion = 7;
+//  8: the step at 0.4 of the Rayleigh time (step_fraction, was 0.3): 0.78 / 0.86 of a layer's
+//     instructions at 120 / 200 mm/s, one run 1.59 / 2.28 pp rms from the engine on the grid /
+//     held out where 7 was 1.64 / 2.28 (docs/accuracy.md, "Model version 8").
+inline constexpr int kRealtimeModelVersion = 8;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

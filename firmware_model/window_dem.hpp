@@ -107,7 +107,14 @@ struct WindowSettings {
   // 0.03, the seed means 1.30 / 2.23 against 1.30 / 2.42 (24 window seeds a point, 4.5 mm
   // measured; docs/accuracy.md, "Model version 7").
   double stiffness_factor = 0.01;
-  double step_fraction = 0.3;     // time step / Rayleigh time of the smallest grain
+  // Time step / Rayleigh time of the smallest grain. 0.4 since model version 8 (0.3 before; 0.25
+  // until model version 2): the largest fraction accepted for DEM (O'Sullivan, Particulate
+  // Discrete Element Modelling, 2011, §3.6; the full engine's max_time_step_fraction), with the
+  // same error over the design (one run 1.59 / 2.28 pp rms from the engine on the grid / the 12
+  // held-out first layers, against 1.64 / 2.28 at 0.3; seed means 1.19 / 1.95 against 1.16 /
+  // 1.99; 24 window seeds a point) for 0.78 / 0.86 of the instructions of a layer at 120 / 200
+  // mm/s (docs/accuracy.md, "Model version 8").
+  double step_fraction = 0.4;
   double particle_scale = 1.0;    // grain diameters x this (changes the gap / diameter ratio!)
   // The shape stand-in's size: a silica sphere's diameter / the equal-volume diameter of the
   // clump it stands for. It keeps the clump's mass, and its volume counted in the porosity is

@@ -66,7 +66,7 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window stiffer (E x 0.03, the default of model versions 4-6)", [](auto& s) { s.stiffness_factor = 0.03; });
   with("window stiffer (E x 0.1, the default until 2026-12-18)", [](auto& s) { s.stiffness_factor = 0.1; });
   with("window softer (E x 0.003)", [](auto& s) { s.stiffness_factor = 0.003; });
-  with("window step 0.4", [](auto& s) { s.step_fraction = 0.4; });
+  with("window step 0.3 (the default of model versions 2-7)", [](auto& s) { s.step_fraction = 0.3; });
   with("window step 0.15", [](auto& s) { s.step_fraction = 0.15; });
   with("window short (3 mm measured, the default of model version 4)", [](auto& s) { s.measure_mm = 3.0; });
   with("window 4.5 mm measured (the default of model versions 5-6)", [](auto& s) { s.measure_mm = 4.5; });
