@@ -107,13 +107,13 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
   const double pour_until_s = first_pass_s - 2e-3;
   {
     const double batches = pour_until_s > 0 ? std::ceil(pour_until_s / pour_interval_s) : 0;
-    const double most_kg = batches * batch_room_kg(engine, source, layout);
+    const double room_kg = batch_room_kg(engine, source, layout);
+    const double most_kg = batches * room_kg;
     if (p.sand.charge_kg > most_kg)
       throw SceneError(s.where("process.sand.charge_mg"), "process.sand.charge_mg",
                        "a charge of " + fmt(p.sand.charge_kg * 1e6) + " mg cannot be poured before the first pass: " +
                            fmt(batches, 3) + " batches (one every " + fmt(pour_interval_s * 1e3) + " ms until " +
-                           fmt(pour_until_s * 1e3) + " ms) of at most " +
-                           fmt(batch_room_kg(engine, source, layout) * 1e6) +
+                           fmt(pour_until_s * 1e3) + " ms) of at most " + fmt(room_kg * 1e6) +
                            " mg each hold " + fmt(most_kg * 1e6) +
                            " mg; lengthen process.timing.settle_before_first_pass_s or lower the charge");
   }

@@ -78,7 +78,7 @@ TEST_CASE("A short recoating run is deterministic for its seed and differs acros
   CHECK(a.warnings.empty());
 }
 
-TEST_CASE("A charge the pour cannot place before the first pass is refused, or run with a warning", "[process]") {
+TEST_CASE("A charge the pour cannot place before the first pass is refused or run with a warning", "[process]") {
   // Even full batches (16 until 16 ms, each the pouring region at the loose solid fraction,
   // 2.9 mg) cannot pour 1000 mg: refused before the run, naming the key.
   std::vector<std::string> huge = small_strip(1, 1);
