@@ -2,7 +2,7 @@
 #include "sim/process/full_engine_predictor.hpp"
 
 #include "sim/scene/scene.hpp"
-#include "sim/scene/short_default.hpp"
+#include "sim/scene/reference_job.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -50,8 +50,7 @@ std::vector<std::string> FullEnginePredictor::overrides_for(const firmware::Laye
     frequency += s.length_mm * s.frequency_Hz;
     amplitude += s.length_mm * s.amplitude_mm;
   }
-  std::vector<std::string> o = short_default_overrides();
-  o.push_back("process.measure.bonds=false");
+  std::vector<std::string> o = reference_job_overrides();
   o.push_back("process.layers=" + std::string(c.substrate == firmware::Substrate::previous_layer ? "2" : "1"));
   o.push_back("process.layer_thickness_mm=" + number_text(c.thickness_mm));
   o.push_back("process.sand.silica_mass_fraction=" + number_text(c.silica_mass_fraction));

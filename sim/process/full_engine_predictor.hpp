@@ -3,10 +3,9 @@
 // core and compare the answers.
 //
 // A prediction is a full-engine recoating run (sim/process/recoating_run.hpp) of the built-in
-// default scene, shortened by the same overrides `recoat run` uses with no scene
-// (sim/scene/short_default.hpp: a 1 mm strip over a 4 mm job box, measured over y = 1.5 .. 3.5
-// mm), with the binder-bond shear test off (it does not enter porosity), and the layer's
-// commands as scene overrides:
+// default scene, shortened to the full-engine reference job (sim/scene/reference_job.hpp: a 1 mm
+// strip over an 8 mm job box open at its end, measured over y = 3.5 .. 7.5 mm, the binder-bond
+// shear test off, since it does not enter porosity), and the layer's commands as scene overrides:
 //  - thickness_mm -> process.layer_thickness_mm; silica_mass_fraction ->
 //    process.sand.silica_mass_fraction;
 //  - speed, vibration frequency and amplitude -> process.recoater.speed_mm_s,
@@ -60,8 +59,8 @@ class FullEnginePredictor final : public firmware::Predictor {
   void reset_job() override {}  // every prediction is a fresh job (see above)
   const char* name() const override { return "full_engine"; }
 
-  // The scene overrides one prediction runs with, in order: the short default, bonds off, the
-  // commands, the extra overrides. The seed is not among them: run k sets scene.seed to the
+  // The scene overrides one prediction runs with, in order: the reference job, the commands,
+  // the extra overrides. The seed is not among them: run k sets scene.seed to the
   // scene's seed + k on top. Commands are assumed valid (check_commands).
   std::vector<std::string> overrides_for(const firmware::LayerCommands& commands) const;
 

@@ -153,7 +153,9 @@ RecoaterLayout layout_recoater(const ProcessSettings& p, double largest_grain_m,
                                Vec3(x0, 0.0, out.platform_top_z_m - p.job_box.platform_thickness_m),
                                Vec3(x1, L, out.platform_top_z_m), platform);
   box_wall("job_box_back_wall", p.job_box.material, Vec3(x0, out.domain.lo_m.y() - 1e-3, z_floor), Vec3(x1, 0.0, 0.0), {});
-  box_wall("job_box_end_wall", p.job_box.material, Vec3(x0, L, z_floor), Vec3(x1, L + p.job_box.wall_thickness_m, 0.0), {});
+  if (p.job_box.end_wall)
+    box_wall("job_box_end_wall", p.job_box.material, Vec3(x0, L, z_floor), Vec3(x1, L + p.job_box.wall_thickness_m, 0.0),
+             {});
   out.blade_wall = box_wall("blade", r.material, Vec3(x0, blade_back0, 0.0), Vec3(x1, blade_front0, z_top + 0.5e-3),
                             recoater);
   {

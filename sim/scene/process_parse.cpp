@@ -43,6 +43,7 @@ void read_process(TableReader& root, Scene& s) {
         b->number("platform_thickness_mm", positive(), p.job_box.platform_thickness_m / kMm) * kMm;
     p.job_box.material = b->string("material", p.job_box.material);
     p.job_box.rough_floor = b->boolean("rough_floor", p.job_box.rough_floor);
+    p.job_box.end_wall = b->boolean("end_wall", p.job_box.end_wall);
     p.job_box.rough_floor_coverage =
         b->number("rough_floor_coverage", in_range(0, true, 0.547, false), p.job_box.rough_floor_coverage);
     b->finish();

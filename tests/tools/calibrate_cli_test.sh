@@ -118,10 +118,12 @@ mkdir -p "$dir/prev/validation_prev" "$dir/prev_all/validation_prev"
 python3 - "$dir" <<'PY'
 import json, sys
 d = sys.argv[1]
-overrides = ["process.layers=1", "process.strip_width_mm=1.0", "process.job_box.length_mm=4.0",
-             "process.measure.region_y_mm=[1.5, 3.5]", "process.measure.bond_sample_length_mm=1.0",
-             "process.sand.charge_mg=3.5", "process.timing.settle_before_first_pass_s=0.008",
-             "process.timing.prefeed_s=0.005", "process.measure.bonds=false", "process.layers=2"]
+overrides = ["process.layers=1", "process.strip_width_mm=1.0", "process.job_box.length_mm=8.0",
+             "process.job_box.end_wall=false", "process.measure.region_y_mm=[3.5, 7.5]",
+             "process.measure.profile_cells=16", "process.measure.bond_sample_length_mm=1.0",
+             "process.measure.bonds=false", "process.sand.charge_mg=7.0",
+             "process.timing.settle_before_first_pass_s=0.008", "process.timing.prefeed_s=0.005",
+             "process.layers=2"]
 axes = [("speed_mm_s", "process.recoater.speed_mm_s", 160), ("silica_mass_fraction", "process.sand.silica_mass_fraction", 0.3),
         ("layer_thickness_mm", "process.layer_thickness_mm", 0.28), ("amplitude_mm", "process.vibration.amplitude_mm", 0.05),
         ("frequency_Hz", "process.vibration.frequency_Hz", 100)]

@@ -2,9 +2,10 @@
 // full-engine runs over a design of experiments, and writes it as DIR/calibration.json
 // (sim/calibration/calibration_file.hpp).
 //
-// The design (docs/accuracy.md, "Calibration") is a set of `recoat sweep` runs of the short default job (sim/scene/short_default.hpp) with the
-// bond shear test off, at 100 Hz: a speed x silica-fraction grid, two thicknesses, two vibration
-// amplitudes, and four held-out validation points. With --doe DIR the sweeps' results already in
+// The design (docs/accuracy.md, "Calibration") is a set of `recoat sweep` runs of the full-engine
+// reference job (sim/scene/reference_job.hpp: an 8 mm box open at its end, bonds off), at 100 Hz:
+// a speed x silica-fraction grid, two thicknesses, two vibration amplitudes, and held-out points
+// (four off the grid, the eight corners). With --doe DIR the sweeps' results already in
 // DIR are read (each subdirectory holding a sweep.json; those whose name begins with
 // "validation" are held out); without it the design is run first, as child processes
 // `recoat sweep` of this binary into OUT/doe/ (resumable: a rerun redoes only missing runs).
@@ -23,7 +24,7 @@
 #include "sim/analysis/statistics.hpp"
 #include "sim/calibration/calibration_file.hpp"
 #include "sim/scene/scene.hpp"
-#include "sim/scene/short_default.hpp"
+#include "sim/scene/reference_job.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -108,10 +109,9 @@ const std::vector<DesignSweep> kQuickDesign = {
 const std::vector<std::string> kQuickJob = {"process.strip_width_mm=0.9", "process.job_box.length_mm=3.0",
                                             "process.measure.region_y_mm=[1.0, 2.5]", "process.sand.charge_mg=2.5"};
 
-// The overrides every design run has: the short default job, bonds off (quick: smaller still).
+// The overrides every design run has: the full-engine reference job (quick: smaller still).
 std::vector<std::string> design_overrides(bool quick) {
-  std::vector<std::string> o = sim::short_default_overrides();
-  o.push_back("process.measure.bonds=false");
+  std::vector<std::string> o = sim::reference_job_overrides();
   if (quick) o.insert(o.end(), kQuickJob.begin(), kQuickJob.end());
   return o;
 }
@@ -419,7 +419,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   std::vector<firmware::CalibrationPoint> fit_points;
   for (const auto& d : doe)
     if (!d.validation) fit_points.push_back(d.point);
-  // The sweeps' job should be the one the full-engine predictor runs (short default, bonds off).
+  // The sweeps' job should be the one the full-engine predictor runs (the reference job).
   // The layer count is the point's own (a point on a previous layer runs more), not the job's.
   const auto job_of = [](std::vector<std::string> o) {
     o.erase(std::remove_if(o.begin(), o.end(), [](const std::string& v) { return v.rfind("process.layers=", 0) == 0; }),
@@ -429,7 +429,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   for (const auto& d : doe)
     if (job_of(d.overrides) != job_of(design_overrides(false)) && job_of(d.overrides) != job_of(design_overrides(true))) {
       std::cerr << "calibrate: note: sweep " << d.sweep
-                << " was not run with the design's overrides (short default, bonds off); its porosity is for "
+                << " was not run with the design's overrides (the reference job); its porosity is for "
                    "the job it ran\n";
       break;
     }

@@ -130,3 +130,30 @@ TEST_CASE("The recoater's timetable: passes at the set speed, a return to the st
   CHECK(platform.displacement_m(l0.measure_s).z() == Approx(-d));
   CHECK(platform.displacement_m(layout.layers[2].measure_s + 1).z() == Approx(-2 * d));
 }
+
+TEST_CASE("A job box open at its end has no end wall and the sand pushed past it leaves the domain", "[process]") {
+  const auto has_end_wall = [](const Scene& scene) {
+    double largest = 0;
+    for (const auto& t : scene.particle_types) largest = std::max(largest, t.size.max_m());
+    const RecoaterLayout layout = layout_recoater(*scene.process, largest, "test");
+    for (const auto& w : layout.walls)
+      if (w.name == "job_box_end_wall") return true;
+    return false;
+  };
+  CHECK(has_end_wall(default_scene({})));
+  std::vector<std::string> open = small_strip(1, 1);
+  open.push_back("process.job_box.end_wall=false");
+  const Scene scene = default_scene(open);
+  REQUIRE_FALSE(has_end_wall(scene));
+  // With no wall to push it over, the pile's surplus falls off the platform's edge: the mass
+  // balance still closes to a grain, and what fell off is counted as swept past the end.
+  const RecoatingResult r = run_recoating(scene);
+  const MassAccount& m = r.mass;
+  CHECK(std::abs(m.charged_kg - (m.in_hopper_kg + m.on_bed_kg + m.swept_past_end_kg + m.elsewhere_kg)) <=
+        m.largest_grain_kg);
+  CHECK(m.on_bed_kg > 0);
+  CHECK(m.swept_past_end_kg > 0);
+  REQUIRE(r.layers.size() == 1);
+  CHECK(r.layers[0].porosity > 0.2);
+  CHECK(r.layers[0].porosity < 1.0);
+}
