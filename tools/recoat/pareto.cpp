@@ -134,6 +134,12 @@ void add_pareto_command(CLI::App& app) {
       // The reference, cached: the finest full-engine run takes minutes.
       const std::string ref_file = opt->out + "/reference.json";
       nlohmann::json reference;
+      sim::FullEngineOptions fo;
+      fo.seeds = seeds;
+      fo.extra_overrides = {"engine.time_step_fraction=" + std::to_string(opt->reference_step_fraction)};
+      // The job the reference runs, as scene overrides: a cached reference of another job (the
+      // reference job changed on 2026-12-21) is run again, not reused.
+      const std::vector<std::string> job = sim::FullEnginePredictor(fo).overrides_for(ref);
       {
         std::ifstream in(ref_file);
         if (in) {
@@ -143,19 +149,20 @@ void add_pareto_command(CLI::App& app) {
             reference = nullptr;
           }
         }
-        if (!reference.is_object() || reference.value("seeds", 0) != seeds ||
+        const bool same_job = reference.is_object() && reference.contains("overrides") &&
+                              reference["overrides"].is_array() &&
+                              reference["overrides"] == nlohmann::json(job);
+        if (!same_job || reference.value("seeds", 0) != seeds ||
             reference.value("time_step_fraction", 0.0) != opt->reference_step_fraction) {
           info << "reference: the full engine at step " << opt->reference_step_fraction << " of the Rayleigh time, "
                << seeds << " seed(s) (minutes) ...\n";
-          sim::FullEngineOptions fo;
-          fo.seeds = seeds;
-          fo.extra_overrides = {"engine.time_step_fraction=" + std::to_string(opt->reference_step_fraction)};
           sim::FullEnginePredictor full(fo);
           const firmware::Prediction p = full.predict(ref, 1e9);
           if (p.error != firmware::PredictError::none)
             throw std::runtime_error(std::string("reference run failed: ") + p.message.data());
           reference = {{"porosity", p.porosity}, {"porosity_sd", p.porosity_sd}, {"seeds", seeds},
-                       {"time_step_fraction", opt->reference_step_fraction}, {"wall_s", p.compute_s / seeds}};
+                       {"time_step_fraction", opt->reference_step_fraction}, {"wall_s", p.compute_s / seeds},
+                       {"overrides", job}};
           std::ofstream(ref_file) << reference.dump(2) << "\n";
         } else {
           info << "reference: cached in " << ref_file << "\n";
