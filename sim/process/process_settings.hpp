@@ -27,8 +27,8 @@ struct JobBoxSettings {
   // The end wall stands at y = length, its top flush with the layer's top, as a printer's job box
   // has one. Off, the platform simply ends there and the sand pushed past it falls out of the
   // domain, as into an overflow: the pile is never stopped by a wall, so a short box's layer is
-  // not packed by the pile meeting the wall before its end (docs/accuracy.md, "The engine's
-  // measured stretch is not a steady state").
+  // not packed by the pile meeting the wall before its end (docs/accuracy.md, "An open end: a
+  // level reference at half the cost"; the full-engine reference job runs so).
   bool end_wall = true;
 };
 

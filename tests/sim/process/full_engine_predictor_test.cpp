@@ -108,8 +108,8 @@ TEST_CASE("A short full-engine prediction is the porosity run_recoating gives on
   CHECK_FALSE(p.deadline_met);
   CHECK(p.compute_s > 0.0);
   CHECK(std::string(p.message.data()).find("ran to completion") != std::string::npos);
-  // The profile is the run's y cells (the reference job's 16, 0.25 mm, as many as a Prediction holds), whose mean over equal cells is the
-  // region's porosity.
+  // The profile is the run's y cells (the reference job's 16 of 0.25 mm, as many as a
+  // Prediction holds), whose mean over equal cells is the region's porosity.
   REQUIRE(p.profile_cells == 16);
   double mean = 0;
   for (int i = 0; i < p.profile_cells; ++i) {

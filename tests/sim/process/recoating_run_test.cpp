@@ -1,6 +1,7 @@
 // The recoating process end to end on a small strip: the sand's mass is accounted for over a
-// multi-layer run, a run is deterministic for its seed and differs across seeds, and a first
-// charge that cannot be poured in time is refused or reported.
+// multi-layer run, a run is deterministic for its seed and differs across seeds, a first
+// charge that cannot be poured in time is refused or reported, and a job box open at its end has
+// no end wall and still accounts for its sand.
 //
 // The scene is the built-in default with overrides that make it small enough for the test suite:
 // ceramsite spheres only (silica clumps have smaller element spheres and so a 2.2x smaller time
@@ -12,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace recoat::sim;
