@@ -139,7 +139,8 @@ void add_pareto_command(CLI::App& app) {
       fo.extra_overrides = {"engine.time_step_fraction=" + std::to_string(opt->reference_step_fraction)};
       // The job the reference runs, as scene overrides: a cached reference of another job (the
       // reference job changed on 2026-12-21) is run again, not reused.
-      const std::vector<std::string> job = sim::FullEnginePredictor(fo).overrides_for(ref);
+      sim::FullEnginePredictor full(fo);
+      const std::vector<std::string> job = full.overrides_for(ref);
       {
         std::ifstream in(ref_file);
         if (in) {
@@ -156,7 +157,6 @@ void add_pareto_command(CLI::App& app) {
             reference.value("time_step_fraction", 0.0) != opt->reference_step_fraction) {
           info << "reference: the full engine at step " << opt->reference_step_fraction << " of the Rayleigh time, "
                << seeds << " seed(s) (minutes) ...\n";
-          sim::FullEnginePredictor full(fo);
           const firmware::Prediction p = full.predict(ref, 1e9);
           if (p.error != firmware::PredictError::none)
             throw std::runtime_error(std::string("reference run failed: ") + p.message.data());
