@@ -49,7 +49,8 @@ struct RecoatingResult {
   double first_charge_kg = 0;                        // poured before the first pass (asked: process.sand.charge_mg)
   std::vector<std::string> log;                      // what was chosen and why
   // What the run did other than asked, each also in the log as "warning: ...": a first charge
-  // short by more than 1 % (or a grain) of process.sand.charge_mg.
+  // short by more than 1 % (or a grain) of process.sand.charge_mg; a hopper holding under 5 % of
+  // its charge during a pass (once per layer, naming the layer, the time and the blade's place).
   std::vector<std::string> warnings;
 };
 

@@ -1,7 +1,7 @@
 // The recoating process end to end on a small strip: the sand's mass is accounted for over a
 // multi-layer run, a run is deterministic for its seed and differs across seeds, a first
-// charge that cannot be poured in time is refused or reported, and a job box open at its end has
-// no end wall and still accounts for its sand.
+// charge that cannot be poured in time is refused or reported, a hopper that runs low during a
+// pass is reported, and a job box open at its end has no end wall and still accounts for its sand.
 //
 // The scene is the built-in default with overrides that make it small enough for the test suite:
 // ceramsite spheres only (silica clumps have smaller element spheres and so a 2.2x smaller time
@@ -108,6 +108,27 @@ TEST_CASE("A charge the pour cannot place before the first pass is refused or ru
   for (const auto& line : r.log) logged = logged || line == "warning: " + r.warnings[0];
   CHECK(logged);
   REQUIRE(r.layers.size() == 1);
+}
+
+TEST_CASE("A hopper that runs low during a pass is reported with its layer and the charge key", "[process]") {
+  // 0.15 mg (the pour places about 0.26) for a 0.5 mm layer at 0.9 mm across: a 6 mm box at a
+  // solid fraction of 0.1 alone would take 0.74 mg, so the hopper runs low with the blade still
+  // over the bed (seed 1: about 1 mm along), and the run says so, once.
+  std::vector<std::string> scant = small_strip(1, 1);
+  scant.push_back("process.sand.charge_mg=0.15");
+  scant.push_back("process.layer_thickness_mm=0.5");
+  scant.push_back("process.job_box.length_mm=6.0");
+  const RecoatingResult r = run_recoating(default_scene(scant));
+  REQUIRE(r.warnings.size() == 1);
+  INFO(r.warnings[0]);
+  CHECK(r.warnings[0].rfind("layer 0: the hopper ran low during the pass", 0) == 0);
+  CHECK(r.warnings[0].find("of the 0.15 mg charge or three grains, process.sand.charge_mg") != std::string::npos);
+  CHECK(r.warnings[0].find("along the 6 mm box") != std::string::npos);
+  bool logged = false;
+  for (const auto& line : r.log) logged = logged || line == "warning: " + r.warnings[0];
+  CHECK(logged);
+  // The 2.5 mg charge of the usual strip holds out: the determinism case above checks that it
+  // gives no warning.
 }
 
 TEST_CASE("The recoater's timetable: passes at the set speed, a return to the start, the platform drops", "[process]") {
