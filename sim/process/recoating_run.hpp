@@ -50,7 +50,8 @@ struct RecoatingResult {
   std::vector<std::string> log;                      // what was chosen and why
   // What the run did other than asked, each also in the log as "warning: ...": a first charge
   // short by more than 1 % (or a grain) of process.sand.charge_mg; a hopper holding under 5 % of
-  // its charge during a pass (once per layer, naming the layer, the time and the blade's place).
+  // its charge (or three of the largest grains) while the blade is over the bed (once per layer,
+  // naming the layer, the time and the blade's place).
   std::vector<std::string> warnings;
 };
 

@@ -111,8 +111,8 @@ TEST_CASE("A charge the pour cannot place before the first pass is refused or ru
 }
 
 TEST_CASE("A hopper that runs low during a pass is reported with its layer and the charge key", "[process]") {
-  // 0.15 mg (the pour places about 0.26) for a 0.5 mm layer at 0.9 mm across: a 6 mm box at a
-  // solid fraction of 0.1 alone would take 0.74 mg, so the hopper runs low with the blade still
+  // 0.15 mg (the pour places about 0.30) for a 0.5 mm layer at 0.9 mm across: a 6 mm box at a
+  // solid fraction of 0.1 alone would take 0.82 mg, so the hopper runs low with the blade still
   // over the bed (seed 1: about 1 mm along), and the run says so, once.
   std::vector<std::string> scant = small_strip(1, 1);
   scant.push_back("process.sand.charge_mg=0.15");
