@@ -83,7 +83,11 @@ struct WindowSettings {
   // (docs/accuracy.md, "Model version 3"). The cost per segment is the same at every speed.
   double active_behind_ms = 10.0;
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
-  double warmup_mm = 0.5;         // travel per segment before the measured deposit is laid
+  // Travel per segment before the measured deposit is laid. 0.5 mm is not the pass's steady
+  // state: the pile settles over 6-10 mm, and a 3 / 6 mm warm-up takes 0.3-0.45 pp off the
+  // held-out error, for 1.43 / 1.9 x the instructions of a layer, more than the 1 s allows
+  // (docs/accuracy.md, "The warm-up is not a steady state"; `recoat pareto` prices both).
+  double warmup_mm = 0.5;
   // Travel per segment that is measured. One run's scatter is counting noise (its variance
   // goes as 1 / the stretch: raw sd 2.34 / 1.92 / 1.69 pp at 2 / 3 / 4 mm with E x 0.03, over
   // the design at 24 seeds a point), so a longer stretch buys accuracy with time. 4.5 mm since

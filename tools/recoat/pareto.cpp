@@ -71,6 +71,11 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window short (3 mm measured, the default of model version 4)", [](auto& s) { s.measure_mm = 3.0; });
   with("window 4.5 mm measured (the default of model versions 5-6)", [](auto& s) { s.measure_mm = 4.5; });
   with("window longest (9 mm measured)", [](auto& s) { s.measure_mm = 9.0; });
+  // The default's 0.5 mm warm-up measures the pile before it has settled to the pass's steady
+  // state (2-3 pp raw at 200 mm/s, docs/accuracy.md, "The warm-up is not a steady state"): these
+  // two price a pile nearer it and at it.
+  with("window warmed up 3 mm (the pile nearer its steady state)", [](auto& s) { s.warmup_mm = 3.0; });
+  with("window warmed up 6 mm (the pile at its steady state)", [](auto& s) { s.warmup_mm = 6.0; });
   with("window pile kept to the end (model version 4's run-on)", [](auto& s) { s.drop_pile_after_mm = -1; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
