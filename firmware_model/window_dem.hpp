@@ -84,7 +84,7 @@ struct WindowSettings {
   double active_behind_ms = 10.0;
   double frozen_behind_mm = 0.4;  // then fixed, still touched, before they are measured
   // Travel per segment before the measured deposit is laid. 0.5 mm is not the pass's steady
-  // state: the pile settles over 6-10 mm, and a 3 / 6 mm warm-up takes 0.3-0.45 pp off the
+  // state: the pile settles over 6-10 mm, and a 3 / 6 mm warm-up takes 0.32 / 0.46 pp off the
   // held-out error, for 1.43 / 1.9 x the instructions of a layer, more than the 1 s allows
   // (docs/accuracy.md, "The warm-up is not a steady state"; `recoat pareto` prices both).
   double warmup_mm = 0.5;
