@@ -145,6 +145,7 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
   const double hopper_low_fraction = 0.05;
   const std::uint64_t hopper_check_every = std::max<std::uint64_t>(1, std::uint64_t(std::ceil(0.25e-3 / dt)));
   std::size_t hopper_low_reported_layer = SIZE_MAX;  // the layer last warned of
+  const Box bed_for_hopper_check = layout.bed_region();
   double next_pour_s = 0;
   std::size_t next_layer = 0;
   bool topped_up_at_start = true;                // the first charge is poured before the first pass
@@ -262,20 +263,21 @@ RecoatingResult run_recoating(const Scene& scene, const RecoatingRunOptions& opt
     }
     if (next_layer < layout.layers.size() && hopper_low_reported_layer != next_layer && step % hopper_check_every == 0 &&
         world.time_s >= layout.layers[next_layer].pass_start_s && world.time_s <= layout.layers[next_layer].pass_end_s) {
-      const Box bed = layout.bed_region();
       const double front_m = blade_front_y_m(layout, world.time_s);
-      const MassAccount acc = front_m <= bed.hi_m.y() ? account_mass(world, layout, charged_kg, charged_bodies) : MassAccount{};
-      if (front_m <= bed.hi_m.y() &&
-          acc.in_hopper_kg < std::max(hopper_low_fraction * p.sand.charge_kg, 3 * acc.largest_grain_kg)) {
-        const std::string w = "layer " + std::to_string(next_layer) + ": the hopper ran low during the pass (" +
-                              fmt(acc.in_hopper_kg * 1e6) + " mg left, under " + fmt(100 * hopper_low_fraction) + " % of the " +
-                              fmt(p.sand.charge_kg * 1e6) + " mg charge or three grains, process.sand.charge_mg) at " +
-                              fmt(world.time_s * 1e3) + " ms, the blade's front " + fmt((front_m - bed.lo_m.y()) * 1e3) +
-                              " mm along the " + fmt(p.job_box.length_m * 1e3) +
-                              " mm box: the bed beyond may be spread short of sand; raise process.sand.charge_mg";
-        result.warnings.push_back(w);
-        say("warning: " + w);
-        hopper_low_reported_layer = next_layer;
+      if (front_m <= bed_for_hopper_check.hi_m.y()) {
+        const MassAccount acc = account_mass(world, layout, charged_kg, charged_bodies);
+        if (acc.in_hopper_kg < std::max(hopper_low_fraction * p.sand.charge_kg, 3 * acc.largest_grain_kg)) {
+          const std::string w = "layer " + std::to_string(next_layer) + ": the hopper ran low during the pass (" +
+                                fmt(acc.in_hopper_kg * 1e6) + " mg left, under " + fmt(100 * hopper_low_fraction) +
+                                " % of the " + fmt(p.sand.charge_kg * 1e6) +
+                                " mg charge or three grains, process.sand.charge_mg) at " + fmt(world.time_s * 1e3) +
+                                " ms, the blade's front " + fmt((front_m - bed_for_hopper_check.lo_m.y()) * 1e3) +
+                                " mm along the " + fmt(p.job_box.length_m * 1e3) +
+                                " mm box: the bed beyond may be spread short of sand; raise process.sand.charge_mg";
+          result.warnings.push_back(w);
+          say("warning: " + w);
+          hopper_low_reported_layer = next_layer;
+        }
       }
     }
     engine.step();
