@@ -41,7 +41,11 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //  8: the step at 0.4 of the Rayleigh time (step_fraction, was 0.3): 0.78 / 0.86 of a layer's
 //     instructions at 120 / 200 mm/s, one run 1.59 / 2.28 pp rms from the engine on the grid /
 //     held out where 7 was 1.64 / 2.28 (docs/accuracy.md, "Model version 8").
-inline constexpr int kRealtimeModelVersion = 8;
+//  9: the warm start: a layer begins from the pile the layer before left (carry_pile), where 8
+//     began every layer from an empty hopper and measured after 0.5 mm, a transient 2-3 pp too
+//     dense at 200 mm/s; a cold layer (a job's first, a new mix) warms up over 6 mm
+//     (cold_warmup_mm; docs/accuracy.md, "Model version 9").
+inline constexpr int kRealtimeModelVersion = 9;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

@@ -111,6 +111,9 @@ struct Prediction {
   Fidelity fidelity = Fidelity::none;
   int window_runs = 0;      // window DEM runs (seeds) averaged into the answer; 0 if not the window
   int window_runs_from_earlier_layers = 0;  // of those, runs of earlier layers with the same commands
+  // The window began from the pile the layer before left (WindowSettings::carry_pile), not from
+  // an empty hopper; false when the answer is not the window's.
+  bool window_warm_start = false;
   double compute_s = 0;     // wall time the prediction took
   bool deadline_met = false;
   PredictError error = PredictError::none;

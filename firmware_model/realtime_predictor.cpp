@@ -65,10 +65,10 @@ RealtimePredictor::RealtimePredictor(const WindowSettings& settings, const Calib
   LayerCommands probe;
   probe.segments[0] = {1.0, 200.0, 100.0, 0.05};
   const auto t0 = Clock::now();
-  const WindowResult r = window_.run(probe, calibration_.silica_rolling_friction, t0 + std::chrono::seconds(30));
+  const WindowResult r = window_.run(probe, calibration_.silica_rolling_friction, t0 + std::chrono::seconds(30), true);
   // The cost model's unit is the window's own estimate of the work, so the ratio learnt here
   // also absorbs that estimate's bias.
-  if (r.particle_steps > 0) seconds_per_particle_step_ = seconds_since(t0) / window_.estimated_particle_steps(probe);
+  if (r.particle_steps > 0) seconds_per_particle_step_ = seconds_since(t0) / window_.estimated_particle_steps(probe, true);
   window_.reset_job();
 }
 
@@ -134,15 +134,26 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
     return finish(f);
   };
 
-  const double planned_s = window_.estimated_particle_steps(c) * seconds_per_particle_step_;
+  // A cold layer (no pile carried: a job's first, a new mix) settles its pile over
+  // cold_warmup_mm; when that does not fit, the rung below it warms up as a warm layer does and
+  // says so: its pile is short of the steady state, but it leaves one for the next layer.
+  double planned_s = window_.estimated_particle_steps(c) * seconds_per_particle_step_;
+  bool short_cold = false;
+  if (deadline_s > 0 && planned_s > kPlanFraction * deadline_s && !window_.will_carry_pile(c)) {
+    const double short_s = window_.estimated_particle_steps(c, true) * seconds_per_particle_step_;
+    if (short_s < planned_s) {
+      planned_s = short_s;
+      short_cold = true;
+    }
+  }
   if (!(deadline_s > 0) || planned_s > kPlanFraction * deadline_s) return fall_back("deadline too short for the window DEM");
 
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s * 0.95));
-  const WindowResult r = window_.run(c, calibration_.silica_rolling_friction, deadline);
+  const WindowResult r = window_.run(c, calibration_.silica_rolling_friction, deadline, short_cold);
   const double used = seconds_since(t0);
   if (r.particle_steps > 1000 && !r.stopped_at_deadline) {
     // Learn the rate, damped (the half step keeps one noisy call from swinging the ladder).
-    const double rate = used / window_.estimated_particle_steps(c);
+    const double rate = used / window_.estimated_particle_steps(c, short_cold);
     seconds_per_particle_step_ = 0.5 * (seconds_per_particle_step_ + rate);
   }
   if (r.error == PredictError::capacity_exceeded) {
@@ -163,7 +174,7 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   for (int k = 1; k < wanted; ++k) {
     if (seconds_since(t0) + planned_s > kPlanFraction * deadline_s) break;
     WindowDem& w = extra_windows_[std::size_t(k - 1)];
-    const WindowResult rk = w.run(c, calibration_.silica_rolling_friction, deadline);
+    const WindowResult rk = w.run(c, calibration_.silica_rolling_friction, deadline, short_cold);
     if (rk.error != PredictError::none || rk.stopped_at_deadline || rk.bins == 0) break;
     done[std::size_t(runs++)] = rk;
   }
@@ -209,6 +220,7 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
   p.fidelity = Fidelity::window_dem;
   p.window_runs = runs;
   p.window_runs_from_earlier_layers = pooled_runs;
+  p.window_warm_start = r.warm_start;
   // Keep this layer's whole runs for the layers after it (after the mean: not pooled with itself).
   if (pool_earlier_layers_ && !r.stopped_at_deadline)
     for (int k = 0; k < own_runs; ++k) {
@@ -220,6 +232,8 @@ Prediction RealtimePredictor::predict(const LayerCommands& c, double deadline_s)
     }
   if (r.stopped_at_deadline)
     std::snprintf(p.message.data(), p.message.size(), "stopped at the deadline: %d bins measured", r.bins);
+  else if (r.short_cold_start)
+    set_message(p, "cold start, short warm-up (deadline): the pile short of its steady state");
   else if (!calibration_.valid)
     set_message(p, "uncalibrated: raw window porosity");
   else if (pooled_runs > 0)

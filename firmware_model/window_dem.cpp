@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -131,6 +132,10 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
                                 std::to_string(s.silica_sphere_scale) + ")");
   if (!(s.warmup_mm >= 0)) throw std::invalid_argument("window settings: warmup_mm must be >= 0");
   if (!(s.prefeed_s >= 0)) throw std::invalid_argument("window settings: prefeed_s must be >= 0");
+  if (!(s.carry_pile == 0 || s.carry_pile == 1))
+    throw std::invalid_argument("window settings: carry_pile = " + std::to_string(s.carry_pile) + " must be 0 or 1");
+  if (!std::isfinite(s.cold_warmup_mm))
+    throw std::invalid_argument("window settings: cold_warmup_mm must be a number (negative: warmup_mm)");
   if (!std::isfinite(s.drop_pile_after_mm))
     throw std::invalid_argument("window settings: drop_pile_after_mm must be a number (negative: never)");
   if (s.step_fraction > 0.5)
@@ -166,6 +171,11 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
   remap_.assign(n, -1);
   for (auto* a : {&deposit_x_, &deposit_y_, &deposit_z_, &deposit_r_}) a->assign(n, 0.0);
   deposit_material_.assign(n, 0);
+  for (auto* a : {&pile_x_, &pile_y_, &pile_z_, &pile_vx_, &pile_vy_, &pile_vz_, &pile_wx_, &pile_wy_, &pile_wz_,
+                  &pile_radius_, &pile_mass_, &pile_inv_mass_, &pile_inv_inertia_})
+    a->assign(n / 2, 0.0);
+  pile_material_.assign(n / 2, 0);
+  pile_body_.assign(n / 2, kSingle);
   tile_count_ = 0;
   for (auto* a : {&tile_x_, &tile_y_, &tile_z_, &tile_r_}) a->assign(n, 0.0);
   tile_material_.assign(n, 0);
@@ -900,9 +910,89 @@ void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
   deposit_length_m_ = other.deposit_length_m_;
   previous_thickness_m_ = other.previous_thickness_m_;
   have_previous_deposit_ = other.have_previous_deposit_;
+  // And the pile it left (carry_pile), so that the next layer starts as the other's would.
+  const int m = std::min(other.pile_count_, settings_.capacity / 2);
+  std::vector<double>* to[] = {&pile_x_, &pile_y_, &pile_z_, &pile_vx_, &pile_vy_, &pile_vz_, &pile_wx_, &pile_wy_,
+                                &pile_wz_, &pile_radius_, &pile_mass_, &pile_inv_mass_, &pile_inv_inertia_};
+  const std::vector<double>* from[] = {&other.pile_x_, &other.pile_y_, &other.pile_z_, &other.pile_vx_,
+                                       &other.pile_vy_, &other.pile_vz_, &other.pile_wx_, &other.pile_wy_,
+                                       &other.pile_wz_, &other.pile_radius_, &other.pile_mass_,
+                                       &other.pile_inv_mass_, &other.pile_inv_inertia_};
+  for (std::size_t a = 0; a < std::size(to); ++a) std::copy_n(from[a]->begin(), m, to[a]->begin());
+  std::copy_n(other.pile_material_.begin(), m, pile_material_.begin());
+  std::copy_n(other.pile_body_.begin(), m, pile_body_.begin());
+  pile_count_ = m;
+  pile_silica_mass_fraction_ = other.pile_silica_mass_fraction_;
+  have_pile_ = other.have_pile_ && m == other.pile_count_;
 }
 
-double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcept {
+bool WindowDem::will_carry_pile(const LayerCommands& c) const noexcept {
+  return settings_.carry_pile > 0 && have_pile_ && c.silica_mass_fraction == pile_silica_mass_fraction_;
+}
+
+bool WindowDem::keep_pile(double y_from, double y_blade, double vy_blade) noexcept {
+  pile_count_ = 0;
+  const int room = settings_.capacity / 2;
+  for (int i = 0; i < count_;) {
+    const int n = body_[i] == kDimerLead ? 2 : 1;
+    const double y = n == 1 ? y_[i] : 0.5 * (y_[i] + y_[i + 1]);  // a dimer by its centre, as retire()
+    if (state_[i] == kMobile && y > y_from) {
+      if (pile_count_ + n > room) {
+        pile_count_ = 0;
+        return false;
+      }
+      for (int k = i; k < i + n; ++k) {
+        const int q = pile_count_++;
+        pile_x_[q] = x_[k]; pile_y_[q] = y_[k] - y_blade; pile_z_[q] = z_[k];
+        pile_vx_[q] = vx_[k]; pile_vy_[q] = vy_[k] - vy_blade; pile_vz_[q] = vz_[k];
+        pile_wx_[q] = wx_[k]; pile_wy_[q] = wy_[k]; pile_wz_[q] = wz_[k];
+        pile_radius_[q] = radius_[k]; pile_mass_[q] = mass_[k];
+        pile_inv_mass_[q] = inv_mass_[k]; pile_inv_inertia_[q] = inv_inertia_[k];
+        pile_material_[q] = material_[k]; pile_body_[q] = body_[k];
+      }
+    }
+    i += n;
+  }
+  return true;
+}
+
+int WindowDem::place_pile(double vy_blade) noexcept {
+  // The blade's front face is at y = 0 when a run starts (cruise 0, the vibration's sine 0).
+  // Springs start afresh: the carried contacts find their overlaps again in the first steps.
+  int placed = 0;
+  for (int q = 0; q < pile_count_;) {
+    const int n = pile_body_[q] == kDimerLead ? 2 : 1;
+    bool inside = true;  // no sphere of the body reaches below this layer's slab top
+    for (int k = q; k < q + n; ++k) inside = inside && pile_z_[k] - pile_radius_[k] >= -thickness_m_;
+    if (!inside) {
+      q += n;
+      continue;
+    }
+    if (count_ + n > settings_.capacity) {
+      overflow_ = true;
+      return placed;
+    }
+    for (int k = q; k < q + n; ++k) {
+      const int i = count_++;
+      x_[i] = pile_x_[k]; y_[i] = pile_y_[k]; z_[i] = pile_z_[k];
+      vx_[i] = pile_vx_[k]; vy_[i] = pile_vy_[k] + vy_blade; vz_[i] = pile_vz_[k];
+      wx_[i] = pile_wx_[k]; wy_[i] = pile_wy_[k]; wz_[i] = pile_wz_[k];
+      fx_[i] = fy_[i] = fz_[i] = tx_[i] = ty_[i] = tz_[i] = 0;
+      radius_[i] = pile_radius_[k]; mass_[i] = pile_mass_[k];
+      inv_mass_[i] = pile_inv_mass_[k]; inv_inertia_[i] = pile_inv_inertia_[k];
+      material_[i] = pile_material_[k];
+      state_[i] = kMobile;
+      body_[i] = pile_body_[k];
+      for (int s = 0; s < kSlots; ++s) slot_partner_[std::size_t(i) * kSlots + s] = -1;
+      for (int w = 0; w < kWalls; ++w) wall_used_[std::size_t(i) * kWalls + w] = 0;
+      ++placed;
+    }
+    q += n;
+  }
+  return placed;
+}
+
+double WindowDem::estimated_particle_steps(const LayerCommands& c, bool short_cold_start) const noexcept {
   // Mobile grains: the feed column, the pile and the active stretch behind the blade, at a
   // loose solid fraction of 0.5; steps: the prefeed and each segment's travel (warm-up, the
   // measured stretch, and the active and frozen stretches the drop line must cross after it).
@@ -917,8 +1007,14 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
                                1.5 * (sand_.slot_height_mm + h) + active_mm * h);
     return 0.5 * volume_mm3 / grain_mm3;
   };
-  double particle_seconds = grains(0.0) * settings_.prefeed_s;
+  // A warm start has no prefeed and the segment's warm-up; a cold one the prefeed and the cold
+  // warm-up (carry_pile).
+  const bool warm = will_carry_pile(c);
+  double particle_seconds = warm ? 0.0 : grains(0.0) * settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
+    const double warmup_mm = s == 0 && !warm && !short_cold_start && settings_.cold_warmup_mm >= 0
+                                 ? settings_.cold_warmup_mm
+                                 : settings_.warmup_mm;
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
     const double active_mm = 1e3 * active_stretch_m(v);
     const double run_on_mm = active_mm + settings_.frozen_behind_mm;
@@ -928,14 +1024,14 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c) const noexcep
                                     ? std::min(run_on_mm, settings_.drop_pile_after_mm)
                                     : run_on_mm;
     const double behind_grains = 0.5 * settings_.width_mm * active_mm * h / grain_mm3;
-    particle_seconds += grains(active_mm) * (settings_.warmup_mm + settings_.measure_mm + with_pile_mm) / v +
+    particle_seconds += grains(active_mm) * (warmup_mm + settings_.measure_mm + with_pile_mm) / v +
                         behind_grains * (run_on_mm - with_pile_mm) / v;
   }
   return spheres_per_grain * particle_seconds / dt_;
 }
 
 WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_friction,
-                            std::chrono::steady_clock::time_point deadline) noexcept {
+                            std::chrono::steady_clock::time_point deadline, bool short_cold_start) noexcept {
   WindowResult r;
   r.time_step_s = dt_;
   std::array<char, 96> msg{};
@@ -982,9 +1078,12 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;
   }
   // The old deposit is now this layer's tile; this layer's own is recorded as it is measured,
-  // and becomes the next layer's substrate only if its last segment was measured in full.
+  // and becomes the next layer's substrate only if its last segment was measured in full. The
+  // same for the pile (carry_pile).
   deposit_count_ = 0;
   have_previous_deposit_ = false;
+  const bool warm = will_carry_pile(c);
+  have_pile_ = false;
   Recoater rc{0, 0};
   sort_tile();
   grid_y0_ = -behind_m_;
@@ -1030,11 +1129,17 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   };
 
   // Prefeed: the recoater vibrates at its start, building the pile (the full engine's prefeed).
+  // A warm start places the carried pile instead (carry_pile), the blade then moving at the
+  // first segment's speed plus its vibration's (A w cos 0).
   cruise_y_ = 0;
   const CommandSegment& first = c.segments[0];
   active_m_ = active_stretch_m(first.speed_mm_s);
   bins_in_segment_ = 0;
-  while (time_s_ < settings_.prefeed_s && !overflow_ && !diverged_) {
+  if (warm) {
+    r.warm_start = true;
+    r.carried_spheres = place_pile(first.speed_mm_s * 1e-3 + first.amplitude_mm * 1e-3 * 2 * kPi * first.frequency_Hz);
+  }
+  while (!warm && time_s_ < settings_.prefeed_s && !overflow_ && !diverged_) {
     if (out_of_time()) { stopped = true; break; }
     one_step(0.0, first.frequency_Hz, first.amplitude_mm * 1e-3, false);
   }
@@ -1049,8 +1154,12 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     const double v = seg.speed_mm_s * 1e-3, f = seg.frequency_Hz, a = seg.amplitude_mm * 1e-3;
     const double start_y = cruise_y_;
     active_m_ = active_stretch_m(seg.speed_mm_s);
-    // Warm-up: the pile adapts to the new commands; nothing is measured.
-    while (cruise_y_ - start_y < settings_.warmup_mm * 1e-3 && !overflow_ && !diverged_) {
+    // Warm-up: the pile adapts to the new commands; nothing is measured. From an empty start it
+    // first has to form (cold_warmup_mm).
+    const bool cold_first = s == 0 && !warm && settings_.cold_warmup_mm >= 0;
+    if (cold_first && short_cold_start) r.short_cold_start = true;
+    const double warmup_mm = cold_first && !short_cold_start ? settings_.cold_warmup_mm : settings_.warmup_mm;
+    while (cruise_y_ - start_y < warmup_mm * 1e-3 && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
       one_step(v, f, a, false);
     }
@@ -1069,14 +1178,18 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     const double measure_end_y = measure_y0_ + bins_per_segment * bin_m;
     const bool drop_pile = record_deposit_ && settings_.drop_pile_after_mm >= 0;
     const double pile_drop_at_y = measure_end_y + settings_.drop_pile_after_mm * 1e-3;
+    bool pile_kept = false;
     while (drop_line_y() < measure_end_y && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
       if (drop_pile && pile_drop_y_ == kNoPileDrop && cruise_y_ - sand_.blade_thickness_mm * 1e-3 >= pile_drop_at_y) {
         pile_drop_y_ = cruise_y_ - sand_.blade_thickness_mm * 1e-3;  // the back face, now
         list_valid_ = false;                                        // retire() drops the pile next step
+        if (settings_.carry_pile > 0) pile_kept = keep_pile(pile_drop_y_, rc.y_front, rc.vy);
       }
       one_step(v, f, a, true);
     }
+    if (record_deposit_ && !drop_pile && !stopped && settings_.carry_pile > 0)  // the pile kept to the end
+      pile_kept = keep_pile(cruise_y_ - sand_.blade_thickness_mm * 1e-3, rc.y_front, rc.vy);
     retire(true);
     // Bins fully passed by the drop line are complete.
     const int complete = std::clamp(int((drop_line_y() - measure_y0_) / bin_m + 1e-9), 0, bins_per_segment);
@@ -1103,6 +1216,10 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
       deposit_length_m_ = complete * bin_m;
       previous_thickness_m_ = thickness_m_;
       have_previous_deposit_ = true;
+    }
+    if (record_deposit_ && complete == bins_per_segment && pile_kept && !overflow_ && !diverged_) {
+      have_pile_ = true;
+      pile_silica_mass_fraction_ = c.silica_mass_fraction;
     }
   }
   r.steps = steps;

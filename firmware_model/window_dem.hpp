@@ -152,6 +152,27 @@ struct WindowSettings {
   // less time (model version 5). Negative: kept to the end (version 4). Only the last
   // segment's: an earlier one's pile feeds the next segment.
   double drop_pile_after_mm = 0.3;
+  // The warm start (model version 9). A layer's porosity over a 1.8 m pass is its commands'
+  // steady state, and the pile ahead of the blade takes 6-10 mm of travel to settle into it from
+  // an empty start (docs/accuracy.md, "The warm-up is not a steady state"): 0.5 mm of warm-up
+  // measures a transient, 2-3 pp too dense at 200 mm/s. So with carry_pile (1) the mobile sand
+  // ahead of the blade's back face (the feed column, the slot, the pile and the gap), as it was
+  // when the last segment's pile was dropped, is kept, and the next layer starts from it at the
+  // same place relative to the blade, without the prefeed: its warm-up then adapts a steady
+  // pile to new commands, and costs nothing more. This is a numerical start, not the printer's
+  // own state between passes (whose pile is pushed off the bed's end). It is carried only to a
+  // layer of the same sand mix (the carried grains are the old mix) and only when the layer
+  // before was measured in full; grains that would reach below the new layer's slab top (a
+  // thinner layer, or a grain lying in a hollow of the old substrate) are left out. 0: every
+  // layer starts empty (version 8).
+  double carry_pile = 1.0;
+  // The first segment's warm-up when no pile is carried (a job's first layer, a new mix): the
+  // travel for the pile to settle from an empty start, so that a cold answer is the same steady
+  // state as a warm one (6 mm: the pile's raw porosity is within its 16-seed noise of its 10 mm
+  // value there at three corners of the design; docs/accuracy.md, "The warm-up is not a steady
+  // state"). Costs about 1.9 x a warm layer's instructions, on that layer only. Negative: the
+  // segment's warmup_mm (version 8).
+  double cold_warmup_mm = 6.0;
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
@@ -175,7 +196,7 @@ struct WindowSettingField {
   double absent = std::numeric_limits<double>::quiet_NaN();
   bool added_later() const { return !std::isnan(absent); }
 };
-inline constexpr std::array<WindowSettingField, 15> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 17> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -191,6 +212,8 @@ inline constexpr std::array<WindowSettingField, 15> kWindowSettingFields = {{
     {"silica_sphere_scale", &WindowSettings::silica_sphere_scale},
     {"drop_pile_after_mm", &WindowSettings::drop_pile_after_mm},
     {"silica_dimer_length", &WindowSettings::silica_dimer_length, 0.0},  // 2026-12-21; 0: spheres
+    {"carry_pile", &WindowSettings::carry_pile, 0.0},                   // model version 9; 0: empty starts
+    {"cold_warmup_mm", &WindowSettings::cold_warmup_mm, -1.0},          // model version 9; < 0: warmup_mm
 }};
 
 // What one run of the window measured.
@@ -207,6 +230,9 @@ struct WindowResult {
   int peak_spheres = 0;
   int lost_ahead = 0;             // grains pushed out of the window's front (should be 0)
   double time_step_s = 0;
+  bool warm_start = false;        // began from the pile the previous layer left (carry_pile)
+  int carried_spheres = 0;        // spheres of that pile placed (0 on a cold start)
+  bool short_cold_start = false;  // a cold start warmed up over warmup_mm, not cold_warmup_mm (asked)
 };
 
 class WindowDem {
@@ -217,18 +243,24 @@ class WindowDem {
   // Simulates the layer's segments and measures its porosity. Stops early, with
   // stopped_at_deadline set and what was measured so far, when the wall clock reaches `deadline`.
   // `silica_rolling_friction` is the calibrated shape stand-in. Keeps the deposit as the
-  // substrate of a following `previous_layer` call. No allocation, no exception.
+  // substrate of a following `previous_layer` call, and its pile for the next layer's warm start
+  // (carry_pile). With `short_cold_start` a cold layer warms up over warmup_mm only, not
+  // cold_warmup_mm (the fidelity ladder's cheaper rung: the pile short of its steady state; a
+  // warm layer is not changed). No allocation, no exception.
   WindowResult run(const LayerCommands& commands, double silica_rolling_friction,
-                   std::chrono::steady_clock::time_point deadline) noexcept;
+                   std::chrono::steady_clock::time_point deadline, bool short_cold_start = false) noexcept;
 
-  // Forgets the previous layer's deposit.
-  void reset_job() noexcept { have_previous_deposit_ = false; }
-  // Takes another core's last deposit as its own (same capacity; no allocation): a window that
-  // sat out a layer goes on from the layer another one laid.
+  // Forgets the previous layer's deposit and pile.
+  void reset_job() noexcept { have_previous_deposit_ = false; have_pile_ = false; }
+  // Whether run(commands) would start from a carried pile (carry_pile on, a pile kept by the
+  // layer before, the same sand mix).
+  bool will_carry_pile(const LayerCommands& commands) const noexcept;
+  // Takes another core's last deposit and pile as its own (same capacity; no allocation): a
+  // window that sat out a layer goes on from the layer another one laid.
   void adopt_deposit(const WindowDem& other) noexcept;
 
   // Estimated mobile-sphere steps the commands need (for the fidelity ladder's cost model).
-  double estimated_particle_steps(const LayerCommands& commands) const noexcept;
+  double estimated_particle_steps(const LayerCommands& commands, bool short_cold_start = false) const noexcept;
 
   const WindowSettings& settings() const { return settings_; }
   const SandAndMachine& sand() const { return sand_; }
@@ -366,6 +398,17 @@ class WindowDem {
   int deposit_count_ = 0;
   double deposit_length_m_ = 0, previous_thickness_m_ = 0;
   bool have_previous_deposit_ = false, record_deposit_ = false;
+  // The pile carried to the next layer (carry_pile): the mobile spheres ahead of the blade's back
+  // face when the last segment's pile was dropped, y relative to the blade's front face and vy
+  // to its velocity then. Up to capacity / 2 spheres; a larger pile is not carried.
+  std::vector<double> pile_x_, pile_y_, pile_z_, pile_vx_, pile_vy_, pile_vz_, pile_wx_, pile_wy_, pile_wz_;
+  std::vector<double> pile_radius_, pile_mass_, pile_inv_mass_, pile_inv_inertia_;
+  std::vector<std::uint8_t> pile_material_, pile_body_;
+  int pile_count_ = 0;
+  double pile_silica_mass_fraction_ = 0;
+  bool have_pile_ = false;
+  bool keep_pile(double y_from, double y_blade, double vy_blade) noexcept;
+  int place_pile(double vy_blade) noexcept;
   // Measuring.
   std::vector<double> bin_volume_m3_;
   double measure_y0_ = 0, thickness_m_ = 0;

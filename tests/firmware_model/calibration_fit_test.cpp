@@ -34,6 +34,7 @@ std::vector<CalibrationPoint> small_design(int n) {
 WindowSettings short_window() {
   WindowSettings s;
   s.measure_mm = 1.0;
+  s.cold_warmup_mm = -1;  // a cold start warms up as a warm one does (0.5 mm), to keep runs short
   return s;
 }
 

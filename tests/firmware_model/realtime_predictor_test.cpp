@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -14,6 +15,7 @@ namespace {
 WindowSettings quick_settings() {
   WindowSettings s;
   s.measure_mm = 1.0;  // the default prefeed and warm-up (the pile must reach the gap), 2 bins
+  s.cold_warmup_mm = -1;  // a cold start warms up as a warm one does (0.5 mm), to keep runs short
   return s;
 }
 Calibration simple_calibration() {
@@ -51,6 +53,30 @@ TEST_CASE("A deadline too short for the window gives the fitted tier, flagged", 
   // The fitted tier is the calibration's formula: 0.70 + 0.02 v/160 + 0.01 Gamma - 0.01 x_s.
   const double gamma = 0.05e-3 * std::pow(2 * M_PI * 100.0, 2) / 9.81;
   REQUIRE(r.porosity == Approx(0.70 + 0.02 + 0.01 * gamma - 0.01 * 0.3).epsilon(1e-12));
+}
+
+TEST_CASE("A cold layer the deadline cannot settle warms up short and says so; the next starts warm", "[realtime]") {
+  // The default cold warm-up (cold_warmup_mm 6) is kept: a deadline between what the short and
+  // the settled cold start are planned to take must give the short one, flagged, not the
+  // fitted tier; and the layer after it starts from the pile it left.
+  WindowSettings s = quick_settings();
+  s.cold_warmup_mm = WindowSettings{}.cold_warmup_mm;
+  RealtimePredictor p(s, simple_calibration());
+  LayerCommands c;
+  const WindowDem cold(SandAndMachine{}, s);  // a window with no pile, for the plan
+  const double settled_s = cold.estimated_particle_steps(c) * p.seconds_per_particle_step();
+  const double short_s = cold.estimated_particle_steps(c, true) * p.seconds_per_particle_step();
+  REQUIRE(short_s < 0.5 * settled_s);
+  const double deadline_s = std::sqrt(settled_s * short_s) / 0.7;  // the ladder plans within 70 %
+  const Prediction first = p.predict(c, deadline_s);
+  INFO(first.message.data());
+  REQUIRE(first.fidelity == Fidelity::window_dem);
+  CHECK_FALSE(first.window_warm_start);
+  CHECK(std::string(first.message.data()).find("short warm-up") != std::string::npos);
+  const Prediction next = p.predict(like_layer(c, 1), 30.0);
+  REQUIRE(next.fidelity == Fidelity::window_dem);
+  CHECK(next.window_warm_start);
+  CHECK(std::string(next.message.data()).find("short warm-up") == std::string::npos);
 }
 
 TEST_CASE("The fitted tier answers a layer on a previous layer with the calibration's substrate offset",

@@ -27,6 +27,7 @@ namespace {
 WindowSettings quick_settings() {
   WindowSettings s;
   s.measure_mm = 1.0;  // the default prefeed and warm-up (the pile must reach the gap), 2 bins
+  s.cold_warmup_mm = -1;  // a cold start warms up as a warm one does (0.5 mm), to keep runs short
   return s;
 }
 
@@ -255,6 +256,8 @@ TEST_CASE("Dropping the pile in the last run-on leaves what was measured and cos
   c.segment_count = 2;
   c.segments[0].length_mm = 90;
   c.segments[1] = {90.0, 200.0, 100.0, 0.05};
+  a.reset_job();  // each would start from the pile its layer above left, and those differ
+  b.reset_job();
   const WindowResult ta = run(a, c), tb = run(b, c);
   REQUIRE(ta.segment_bins[0] == 2);
   REQUIRE(tb.segment_bins[0] == 2);
@@ -337,4 +340,73 @@ TEST_CASE("A window that adopts another's deposit lays the next layer as that on
   REQUIRE(run(first, c).porosity == expected);
   // With its own seed the window draws its own layer 1, on first's layer 0.
   REQUIRE(run(other, c).porosity != expected);
+}
+
+TEST_CASE("A layer starts from the pile the layer before left, at no extra cost", "[window_dem]") {
+  // The warm start (carry_pile, model version 9): the sand ahead of the blade's back face when
+  // the last segment's pile was dropped is placed again, relative to the blade, at the next
+  // layer's start, without the prefeed. The default cold warm-up (6 mm) is kept here, so a cold
+  // layer must cost more than a warm one: if the pile were not carried (or the prefeed and the
+  // long warm-up still ran) the step counts would be equal.
+  WindowDem w(SandAndMachine{}, WindowSettings{});
+  LayerCommands c = commands(200);
+  REQUIRE_FALSE(w.will_carry_pile(c));
+  const double cold_estimate = w.estimated_particle_steps(c);
+  const WindowResult cold = run(w, c);
+  REQUIRE(cold.error == PredictError::none);
+  REQUIRE_FALSE(cold.warm_start);
+  REQUIRE(w.will_carry_pile(c));
+  CHECK(w.estimated_particle_steps(c) < 0.7 * cold_estimate);
+  const WindowResult warm = run(w, c);
+  REQUIRE(warm.error == PredictError::none);
+  CHECK(warm.warm_start);
+  // The slot, the pile and the gap: a few hundred grains at 0.6 mm wide (336 on average at
+  // 200 mm/s, silica 0.3, 16 seeds). A grain or two thrown past the window's front happens on a
+  // cold start too (2 here); a pile placed into the walls would throw dozens.
+  CHECK(warm.carried_spheres > 150);
+  INFO("lost ahead: cold " << cold.lost_ahead << ", warm " << warm.lost_ahead);
+  CHECK(warm.lost_ahead <= 5);
+  CHECK(warm.steps < 0.6 * cold.steps);  // 0.5 + 6 mm + run-on against 6 + 6 mm + run-on and the prefeed
+  CHECK(warm.bins == cold.bins);
+  // A laid layer, not a blown-up one (0.5-0.95 holds every default layer; a pile placed into
+  // the blade or the floor would throw grains and empty the slab, or overfill it).
+  CHECK(warm.porosity > 0.5);
+  CHECK(warm.porosity < 0.95);
+  // A thinner layer: the grains that would reach below its slab's top are left out, and the
+  // rest lays a layer as well.
+  LayerCommands thin = commands(200, 100, 0.05, 0.22);
+  const WindowResult t = run(w, thin);
+  REQUIRE(t.error == PredictError::none);
+  CHECK(t.warm_start);
+  CHECK(t.carried_spheres > 0);
+  CHECK(t.carried_spheres < warm.carried_spheres + 60);
+  CHECK(t.porosity > 0.5);
+  CHECK(t.porosity < 0.95);
+  // Another sand mix does not start from the old mix's pile; a new job starts empty.
+  LayerCommands other_mix = c;
+  other_mix.silica_mass_fraction = 0.5;
+  REQUIRE_FALSE(w.will_carry_pile(other_mix));
+  REQUIRE(w.will_carry_pile(c));
+  w.reset_job();
+  REQUIRE_FALSE(w.will_carry_pile(c));
+  CHECK_FALSE(run(w, c).warm_start);
+}
+
+TEST_CASE("A warm start is the same bits for the same layers, and a stopped layer leaves no pile", "[window_dem]") {
+  WindowDem a(SandAndMachine{}, quick_settings()), b(SandAndMachine{}, quick_settings());
+  const LayerCommands c = commands(160);
+  run(a, c);
+  run(b, commands(120));  // another layer before: its pile is replaced by the next full layer's
+  b.reset_job();
+  run(b, c);
+  const WindowResult ra = run(a, c), rb = run(b, c);
+  REQUIRE(ra.warm_start);
+  REQUIRE(rb.warm_start);
+  REQUIRE(ra.carried_spheres == rb.carried_spheres);
+  REQUIRE(std::memcmp(&ra.porosity, &rb.porosity, sizeof(double)) == 0);
+  REQUIRE(ra.particle_steps == rb.particle_steps);
+  // A layer cut short by its deadline has no steady pile to pass on.
+  const WindowResult stopped = a.run(c, 0.15, Clock::now());
+  REQUIRE(stopped.stopped_at_deadline);
+  CHECK_FALSE(a.will_carry_pile(c));
 }

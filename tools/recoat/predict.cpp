@@ -22,7 +22,7 @@ void add_predict_command(CLI::App& app) {
     std::string model = "realtime";
     std::string calibration;
     bool no_calibration = false;
-    double deadline_s = 1.0;
+    double deadline_s = 2.0;
     int seeds = 1;
     int window_runs = 1;
     int layers = 1;
@@ -36,7 +36,7 @@ void add_predict_command(CLI::App& app) {
   cmd->add_option("--model", opt->model, "realtime (default), fitted or full (the full engine)");
   cmd->add_option("--calibration", opt->calibration, "calibration file (default: the shipped one)");
   cmd->add_flag("--no-calibration", opt->no_calibration, "the window DEM's raw porosity, no fitted tier");
-  cmd->add_option("--deadline", opt->deadline_s, "seconds the prediction may take (default 1)");
+  cmd->add_option("--deadline", opt->deadline_s, "seconds the prediction may take (default 2)");
   cmd->add_option("--seeds", opt->seeds, "--model full: runs averaged (default 1)");
   cmd->add_option("--window-runs", opt->window_runs,
                   "--model realtime: window DEM runs (seeds) averaged, as the deadline allows (default 1; up to 8)")

@@ -110,6 +110,7 @@ nlohmann::json prediction_json(const firmware::Prediction& p) {
           {"fidelity", firmware::fidelity_name(p.fidelity)},
           {"window_runs", p.window_runs},
           {"window_runs_from_earlier_layers", p.window_runs_from_earlier_layers},
+          {"window_warm_start", p.window_warm_start},
           {"compute_s", p.compute_s},
           {"deadline_met", p.deadline_met},
           {"error", firmware::predict_error_name(p.error)},
