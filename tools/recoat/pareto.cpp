@@ -52,8 +52,9 @@ std::vector<WindowVariant> window_variants(bool quick) {
   // The default's label is written from its settings: a hand-written one went stale when the
   // defaults changed.
   char label[128];
-  std::snprintf(label, sizeof label, "window default (%g mm wide, E x %g, step %g, %g mm warm-up + %g mm measured)",
-                base.width_mm, base.stiffness_factor, base.step_fraction, base.warmup_mm, base.measure_mm);
+  std::snprintf(label, sizeof label,
+                "window default (%g mm wide, E x %g, step %g, cold start %g mm warm-up + %g mm measured)",
+                base.width_mm, base.stiffness_factor, base.step_fraction, base.cold_warmup_mm, base.measure_mm);
   v.push_back({label, base, -1});
   if (quick) return v;
   auto with = [&](const char* name, auto change, double rolling = -1) {
@@ -71,11 +72,15 @@ std::vector<WindowVariant> window_variants(bool quick) {
   with("window short (3 mm measured, the default of model version 4)", [](auto& s) { s.measure_mm = 3.0; });
   with("window 4.5 mm measured (the default of model versions 5-6)", [](auto& s) { s.measure_mm = 4.5; });
   with("window longest (9 mm measured)", [](auto& s) { s.measure_mm = 9.0; });
-  // The default's 0.5 mm warm-up measures the pile before it has settled to the pass's steady
-  // state (2-3 pp raw at 200 mm/s, docs/accuracy.md, "The warm-up is not a steady state"): these
-  // two price a pile nearer it and at it.
-  with("window warmed up 3 mm (the pile nearer its steady state)", [](auto& s) { s.warmup_mm = 3.0; });
-  with("window warmed up 6 mm (the pile at its steady state)", [](auto& s) { s.warmup_mm = 6.0; });
+  // The reference point is one cold layer (no pile carried from a layer before), which settles
+  // its pile over cold_warmup_mm (model version 9). Version 8 warmed up 0.5 mm and measured the
+  // pile before it had settled (2-3 pp raw at 200 mm/s, docs/accuracy.md, "The warm-up is not a
+  // steady state"); 3 mm lies between.
+  with("window cold start settled over 3 mm", [](auto& s) { s.cold_warmup_mm = 3.0; });
+  with("window cold start of model version 8 (0.5 mm warm-up, no pile carried)", [](auto& s) {
+    s.cold_warmup_mm = -1;
+    s.carry_pile = 0;
+  });
   with("window pile kept to the end (model version 4's run-on)", [](auto& s) { s.drop_pile_after_mm = -1; });
   with("window grains x 1.25", [](auto& s) { s.particle_scale = 1.25; });
   with("window settling 5 ms behind the blade", [](auto& s) { s.active_behind_ms = 5.0; });
