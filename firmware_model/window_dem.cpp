@@ -136,6 +136,8 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     throw std::invalid_argument("window settings: carry_pile = " + std::to_string(s.carry_pile) + " must be 0 or 1");
   if (!std::isfinite(s.cold_warmup_mm))
     throw std::invalid_argument("window settings: cold_warmup_mm must be a number (negative: warmup_mm)");
+  if (!std::isfinite(s.changed_warmup_mm))
+    throw std::invalid_argument("window settings: changed_warmup_mm must be a number (negative: warmup_mm)");
   if (!std::isfinite(s.drop_pile_after_mm))
     throw std::invalid_argument("window settings: drop_pile_after_mm must be a number (negative: never)");
   if (s.step_fraction > 0.5)
@@ -923,11 +925,19 @@ void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
   std::copy_n(other.pile_body_.begin(), m, pile_body_.begin());
   pile_count_ = m;
   pile_silica_mass_fraction_ = other.pile_silica_mass_fraction_;
+  pile_segment_ = other.pile_segment_;
+  pile_thickness_mm_ = other.pile_thickness_mm_;
   have_pile_ = other.have_pile_ && m == other.pile_count_;
 }
 
 bool WindowDem::will_carry_pile(const LayerCommands& c) const noexcept {
   return settings_.carry_pile > 0 && have_pile_ && c.silica_mass_fraction == pile_silica_mass_fraction_;
+}
+
+bool WindowDem::pile_laid_under_other_commands(const LayerCommands& c) const noexcept {
+  const CommandSegment& g = c.segments[0];
+  return g.speed_mm_s != pile_segment_.speed_mm_s || g.frequency_Hz != pile_segment_.frequency_Hz ||
+         g.amplitude_mm != pile_segment_.amplitude_mm || c.thickness_mm != pile_thickness_mm_;
 }
 
 bool WindowDem::keep_pile(double y_from, double y_blade, double vy_blade) noexcept {
@@ -1012,9 +1022,11 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c, bool short_co
   const bool warm = will_carry_pile(c);
   double particle_seconds = warm ? 0.0 : grains(0.0) * settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
-    const double warmup_mm = s == 0 && !warm && !short_cold_start && settings_.cold_warmup_mm >= 0
-                                 ? settings_.cold_warmup_mm
-                                 : settings_.warmup_mm;
+    double warmup_mm = s == 0 && !warm && !short_cold_start && settings_.cold_warmup_mm >= 0
+                           ? settings_.cold_warmup_mm
+                           : settings_.warmup_mm;
+    if (s == 0 && warm && settings_.changed_warmup_mm >= 0 && pile_laid_under_other_commands(c))
+      warmup_mm = settings_.changed_warmup_mm;
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
     const double active_mm = 1e3 * active_stretch_m(v);
     const double run_on_mm = active_mm + settings_.frozen_behind_mm;
@@ -1083,6 +1095,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   deposit_count_ = 0;
   have_previous_deposit_ = false;
   const bool warm = will_carry_pile(c);
+  const bool changed_commands = warm && pile_laid_under_other_commands(c);
   have_pile_ = false;
   Recoater rc{0, 0};
   sort_tile();
@@ -1158,7 +1171,8 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // first has to form (cold_warmup_mm).
     const bool cold_first = s == 0 && !warm && settings_.cold_warmup_mm >= 0;
     if (cold_first && short_cold_start) r.short_cold_start = true;
-    const double warmup_mm = cold_first && !short_cold_start ? settings_.cold_warmup_mm : settings_.warmup_mm;
+    double warmup_mm = cold_first && !short_cold_start ? settings_.cold_warmup_mm : settings_.warmup_mm;
+    if (s == 0 && warm && settings_.changed_warmup_mm >= 0 && changed_commands) warmup_mm = settings_.changed_warmup_mm;
     while (cruise_y_ - start_y < warmup_mm * 1e-3 && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
       one_step(v, f, a, false);
@@ -1220,6 +1234,8 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     if (record_deposit_ && complete == bins_per_segment && pile_kept && !overflow_ && !diverged_) {
       have_pile_ = true;
       pile_silica_mass_fraction_ = c.silica_mass_fraction;
+      pile_segment_ = seg;
+      pile_thickness_mm_ = c.thickness_mm;
     }
   }
   r.steps = steps;

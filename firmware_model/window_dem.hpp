@@ -173,6 +173,12 @@ struct WindowSettings {
   // state"). Costs about 1.9 x a warm layer's instructions, on that layer only. Negative: the
   // segment's warmup_mm (version 8).
   double cold_warmup_mm = 6.0;
+  // The first segment's warm-up when a pile is carried but was laid under other commands (speed,
+  // vibration or thickness): the pile keeps a memory of them that 0.5 mm does not clear (raw,
+  // 12 seeds: -1.0 pp at 200 mm/s after a 120 mm/s layer, -2.2 pp at 0.22 mm after a 0.34 mm
+  // layer; docs/accuracy.md, "Model version 9"). Negative (the default): warmup_mm, since the
+  // bench's job changes its commands every layer and a longer warm-up there is paid on every layer.
+  double changed_warmup_mm = -1.0;
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
@@ -196,7 +202,7 @@ struct WindowSettingField {
   double absent = std::numeric_limits<double>::quiet_NaN();
   bool added_later() const { return !std::isnan(absent); }
 };
-inline constexpr std::array<WindowSettingField, 17> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 18> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -214,6 +220,7 @@ inline constexpr std::array<WindowSettingField, 17> kWindowSettingFields = {{
     {"silica_dimer_length", &WindowSettings::silica_dimer_length, 0.0},  // 2026-12-21; 0: spheres
     {"carry_pile", &WindowSettings::carry_pile, 0.0},                   // model version 9; 0: empty starts
     {"cold_warmup_mm", &WindowSettings::cold_warmup_mm, -1.0},          // model version 9; < 0: warmup_mm
+    {"changed_warmup_mm", &WindowSettings::changed_warmup_mm, -1.0},    // model version 9; < 0: warmup_mm
 }};
 
 // What one run of the window measured.
@@ -406,6 +413,9 @@ class WindowDem {
   std::vector<std::uint8_t> pile_material_, pile_body_;
   int pile_count_ = 0;
   double pile_silica_mass_fraction_ = 0;
+  CommandSegment pile_segment_{};  // the commands it was laid under (the last segment's)
+  double pile_thickness_mm_ = 0;
+  bool pile_laid_under_other_commands(const LayerCommands& c) const noexcept;
   bool have_pile_ = false;
   bool keep_pile(double y_from, double y_blade, double vy_blade) noexcept;
   int place_pile(double vy_blade) noexcept;

@@ -410,3 +410,24 @@ TEST_CASE("A warm start is the same bits for the same layers, and a stopped laye
   REQUIRE(stopped.stopped_at_deadline);
   CHECK_FALSE(a.will_carry_pile(c));
 }
+
+TEST_CASE("A pile laid under other commands warms up over changed_warmup_mm", "[window_dem]") {
+  // With changed_warmup_mm set, a warm layer whose speed, vibration or thickness differ from
+  // those its pile was laid under warms up longer; a like layer does not. 2 mm against 0.5 at
+  // 200 mm/s is 1.5 mm more travel, about 7.5 ms, some 600 steps at the default step.
+  WindowSettings s = quick_settings();
+  s.changed_warmup_mm = 2.0;
+  WindowDem longer(SandAndMachine{}, s), plain(SandAndMachine{}, quick_settings());
+  run(longer, commands(120));
+  run(plain, commands(120));
+  const WindowResult a = run(longer, commands(200)), b = run(plain, commands(200));
+  REQUIRE(a.warm_start);
+  REQUIRE(b.warm_start);
+  CHECK(a.steps > b.steps + 400);
+  CHECK(longer.estimated_particle_steps(commands(200)) == Approx(plain.estimated_particle_steps(commands(200))));
+  // Both piles are now 200 mm/s piles: a like layer warms up as before.
+  const WindowResult a2 = run(longer, commands(200)), b2 = run(plain, commands(200));
+  CHECK(a2.steps == b2.steps);
+  // The plan knows the longer warm-up before the run.
+  CHECK(longer.estimated_particle_steps(commands(160)) > plain.estimated_particle_steps(commands(160)));
+}
