@@ -136,8 +136,9 @@ WindowDem::WindowDem(const SandAndMachine& sand, const WindowSettings& s) : sand
     throw std::invalid_argument("window settings: carry_pile = " + std::to_string(s.carry_pile) + " must be 0 or 1");
   if (!std::isfinite(s.cold_warmup_mm))
     throw std::invalid_argument("window settings: cold_warmup_mm must be a number (negative: warmup_mm)");
-  if (!std::isfinite(s.changed_warmup_mm))
-    throw std::invalid_argument("window settings: changed_warmup_mm must be a number (negative: warmup_mm)");
+  if (!(s.cold_after_change == 0 || s.cold_after_change == 1))
+    throw std::invalid_argument("window settings: cold_after_change = " + std::to_string(s.cold_after_change) +
+                                " must be 0 or 1");
   if (!std::isfinite(s.drop_pile_after_mm))
     throw std::invalid_argument("window settings: drop_pile_after_mm must be a number (negative: never)");
   if (s.step_fraction > 0.5)
@@ -931,7 +932,8 @@ void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
 }
 
 bool WindowDem::will_carry_pile(const LayerCommands& c) const noexcept {
-  return settings_.carry_pile > 0 && have_pile_ && c.silica_mass_fraction == pile_silica_mass_fraction_;
+  return settings_.carry_pile > 0 && have_pile_ && c.silica_mass_fraction == pile_silica_mass_fraction_ &&
+         !(settings_.cold_after_change > 0 && pile_laid_under_other_commands(c));
 }
 
 bool WindowDem::pile_laid_under_other_commands(const LayerCommands& c) const noexcept {
@@ -1022,11 +1024,9 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c, bool short_co
   const bool warm = will_carry_pile(c);
   double particle_seconds = warm ? 0.0 : grains(0.0) * settings_.prefeed_s;
   for (int s = 0; s < c.segment_count; ++s) {
-    double warmup_mm = s == 0 && !warm && !short_cold_start && settings_.cold_warmup_mm >= 0
-                           ? settings_.cold_warmup_mm
-                           : settings_.warmup_mm;
-    if (s == 0 && warm && settings_.changed_warmup_mm >= 0 && pile_laid_under_other_commands(c))
-      warmup_mm = settings_.changed_warmup_mm;
+    const double warmup_mm = s == 0 && !warm && !short_cold_start && settings_.cold_warmup_mm >= 0
+                                 ? settings_.cold_warmup_mm
+                                 : settings_.warmup_mm;
     const double v = std::max(c.segments[s].speed_mm_s, 1.0);
     const double active_mm = 1e3 * active_stretch_m(v);
     const double run_on_mm = active_mm + settings_.frozen_behind_mm;
@@ -1095,7 +1095,6 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   deposit_count_ = 0;
   have_previous_deposit_ = false;
   const bool warm = will_carry_pile(c);
-  const bool changed_commands = warm && pile_laid_under_other_commands(c);
   have_pile_ = false;
   Recoater rc{0, 0};
   sort_tile();
@@ -1171,8 +1170,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // first has to form (cold_warmup_mm).
     const bool cold_first = s == 0 && !warm && settings_.cold_warmup_mm >= 0;
     if (cold_first && short_cold_start) r.short_cold_start = true;
-    double warmup_mm = cold_first && !short_cold_start ? settings_.cold_warmup_mm : settings_.warmup_mm;
-    if (s == 0 && warm && settings_.changed_warmup_mm >= 0 && changed_commands) warmup_mm = settings_.changed_warmup_mm;
+    const double warmup_mm = cold_first && !short_cold_start ? settings_.cold_warmup_mm : settings_.warmup_mm;
     while (cruise_y_ - start_y < warmup_mm * 1e-3 && !overflow_ && !diverged_) {
       if (out_of_time()) { stopped = true; break; }
       one_step(v, f, a, false);

@@ -173,12 +173,14 @@ struct WindowSettings {
   // state"). Costs about 1.9 x a warm layer's instructions, on that layer only. Negative: the
   // segment's warmup_mm (version 8).
   double cold_warmup_mm = 6.0;
-  // The first segment's warm-up when a pile is carried but was laid under other commands (speed,
-  // vibration or thickness): the pile keeps a memory of them that 0.5 mm does not clear (raw,
-  // 12 seeds: -1.0 pp at 200 mm/s after a 120 mm/s layer, -2.2 pp at 0.22 mm after a 0.34 mm
-  // layer; docs/accuracy.md, "Model version 9"). Negative (the default): warmup_mm, since the
-  // bench's job changes its commands every layer and a longer warm-up there is paid on every layer.
-  double changed_warmup_mm = -1.0;
+  // A pile laid under other commands (speed, vibration or thickness) keeps a memory of them that
+  // no warm-up clears: raw, 12 seeds a pair, a 0.22 mm layer after a 0.34 mm one is 2.2-2.7 pp
+  // denser than after its like, after 0.5, 2 or 6 mm of warm-up alike, and vibration 0 -> 0.1 mm
+  // gives -0.9 / -2.1 pp after 0.5 / 6 mm; the bench's small steps (0.02-0.04 mm, 20 mm/s) give
+  // -0.4 ... +0.9 (docs/accuracy.md, "Model version 9"). With 1, such a layer starts cold instead
+  // (cold_warmup_mm): the steady state of its own commands, at a cold layer's cost. 0 (the
+  // default): it starts warm, since the bench's job changes its commands every layer.
+  double cold_after_change = 0.0;
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
@@ -220,7 +222,7 @@ inline constexpr std::array<WindowSettingField, 18> kWindowSettingFields = {{
     {"silica_dimer_length", &WindowSettings::silica_dimer_length, 0.0},  // 2026-12-21; 0: spheres
     {"carry_pile", &WindowSettings::carry_pile, 0.0},                   // model version 9; 0: empty starts
     {"cold_warmup_mm", &WindowSettings::cold_warmup_mm, -1.0},          // model version 9; < 0: warmup_mm
-    {"changed_warmup_mm", &WindowSettings::changed_warmup_mm, -1.0},    // model version 9; < 0: warmup_mm
+    {"cold_after_change", &WindowSettings::cold_after_change, 0.0},     // model version 9; 0: warm after a change
 }};
 
 // What one run of the window measured.
@@ -260,7 +262,7 @@ class WindowDem {
   // Forgets the previous layer's deposit and pile.
   void reset_job() noexcept { have_previous_deposit_ = false; have_pile_ = false; }
   // Whether run(commands) would start from a carried pile (carry_pile on, a pile kept by the
-  // layer before, the same sand mix).
+  // layer before, the same sand mix; with cold_after_change, the same commands too).
   bool will_carry_pile(const LayerCommands& commands) const noexcept;
   // Takes another core's last deposit and pile as its own (same capacity; no allocation): a
   // window that sat out a layer goes on from the layer another one laid.

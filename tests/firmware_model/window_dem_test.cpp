@@ -411,23 +411,24 @@ TEST_CASE("A warm start is the same bits for the same layers, and a stopped laye
   CHECK_FALSE(a.will_carry_pile(c));
 }
 
-TEST_CASE("A pile laid under other commands warms up over changed_warmup_mm", "[window_dem]") {
-  // With changed_warmup_mm set, a warm layer whose speed, vibration or thickness differ from
-  // those its pile was laid under warms up longer; a like layer does not. 2 mm against 0.5 at
-  // 200 mm/s is 1.5 mm more travel, about 7.5 ms, some 600 steps at the default step.
+TEST_CASE("With cold_after_change a pile laid under other commands is not carried", "[window_dem]") {
+  // cold_after_change 1: a layer whose speed, vibration or thickness differ from those its pile
+  // was laid under starts cold (prefeed and cold warm-up); a like layer still starts warm. Off
+  // (the default), both start warm.
   WindowSettings s = quick_settings();
-  s.changed_warmup_mm = 2.0;
-  WindowDem longer(SandAndMachine{}, s), plain(SandAndMachine{}, quick_settings());
-  run(longer, commands(120));
+  s.cold_after_change = 1;
+  WindowDem strict(SandAndMachine{}, s), plain(SandAndMachine{}, quick_settings());
+  run(strict, commands(120));
   run(plain, commands(120));
-  const WindowResult a = run(longer, commands(200)), b = run(plain, commands(200));
-  REQUIRE(a.warm_start);
-  REQUIRE(b.warm_start);
-  CHECK(a.steps > b.steps + 400);
-  CHECK(longer.estimated_particle_steps(commands(200)) == Approx(plain.estimated_particle_steps(commands(200))));
-  // Both piles are now 200 mm/s piles: a like layer warms up as before.
-  const WindowResult a2 = run(longer, commands(200)), b2 = run(plain, commands(200));
-  CHECK(a2.steps == b2.steps);
-  // The plan knows the longer warm-up before the run.
-  CHECK(longer.estimated_particle_steps(commands(160)) > plain.estimated_particle_steps(commands(160)));
+  for (const LayerCommands& changed : {commands(200), commands(120, 0, 0), commands(120, 100, 0.05, 0.22)}) {
+    CHECK_FALSE(strict.will_carry_pile(changed));
+    CHECK(plain.will_carry_pile(changed));
+  }
+  CHECK(strict.will_carry_pile(commands(120)));
+  const WindowResult a = run(strict, commands(200)), b = run(plain, commands(200));
+  CHECK_FALSE(a.warm_start);
+  CHECK(b.warm_start);
+  // Both piles are now 200 mm/s piles: a like layer starts warm in both.
+  CHECK(run(strict, commands(200)).warm_start);
+  CHECK(run(plain, commands(200)).warm_start);
 }
