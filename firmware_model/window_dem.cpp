@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -903,27 +902,25 @@ void WindowDem::retire(bool measuring) noexcept {
 }
 
 void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
+  // The first n entries of an array, into this core's (sized at construction: no allocation).
+  auto copy = [&](auto array, int n) { std::copy_n((other.*array).begin(), n, (this->*array).begin()); };
   const int n = std::min(other.deposit_count_, settings_.capacity / 4);
-  std::copy_n(other.deposit_x_.begin(), n, deposit_x_.begin());
-  std::copy_n(other.deposit_y_.begin(), n, deposit_y_.begin());
-  std::copy_n(other.deposit_z_.begin(), n, deposit_z_.begin());
-  std::copy_n(other.deposit_r_.begin(), n, deposit_r_.begin());
-  std::copy_n(other.deposit_material_.begin(), n, deposit_material_.begin());
+  for (auto a : {&WindowDem::deposit_x_, &WindowDem::deposit_y_, &WindowDem::deposit_z_, &WindowDem::deposit_r_})
+    copy(a, n);
+  copy(&WindowDem::deposit_material_, n);
   deposit_count_ = n;
   deposit_length_m_ = other.deposit_length_m_;
   previous_thickness_m_ = other.previous_thickness_m_;
   have_previous_deposit_ = other.have_previous_deposit_;
   // And the pile it left (carry_pile), so that the next layer starts as the other's would.
   const int m = std::min(other.pile_count_, settings_.capacity / 2);
-  std::vector<double>* to[] = {&pile_x_, &pile_y_, &pile_z_, &pile_vx_, &pile_vy_, &pile_vz_, &pile_wx_, &pile_wy_,
-                                &pile_wz_, &pile_radius_, &pile_mass_, &pile_inv_mass_, &pile_inv_inertia_};
-  const std::vector<double>* from[] = {&other.pile_x_, &other.pile_y_, &other.pile_z_, &other.pile_vx_,
-                                       &other.pile_vy_, &other.pile_vz_, &other.pile_wx_, &other.pile_wy_,
-                                       &other.pile_wz_, &other.pile_radius_, &other.pile_mass_,
-                                       &other.pile_inv_mass_, &other.pile_inv_inertia_};
-  for (std::size_t a = 0; a < std::size(to); ++a) std::copy_n(from[a]->begin(), m, to[a]->begin());
-  std::copy_n(other.pile_material_.begin(), m, pile_material_.begin());
-  std::copy_n(other.pile_body_.begin(), m, pile_body_.begin());
+  for (auto a : {&WindowDem::pile_x_, &WindowDem::pile_y_, &WindowDem::pile_z_, &WindowDem::pile_vx_,
+                 &WindowDem::pile_vy_, &WindowDem::pile_vz_, &WindowDem::pile_wx_, &WindowDem::pile_wy_,
+                 &WindowDem::pile_wz_, &WindowDem::pile_radius_, &WindowDem::pile_mass_, &WindowDem::pile_inv_mass_,
+                 &WindowDem::pile_inv_inertia_})
+    copy(a, m);
+  copy(&WindowDem::pile_material_, m);
+  copy(&WindowDem::pile_body_, m);
   pile_count_ = m;
   pile_silica_mass_fraction_ = other.pile_silica_mass_fraction_;
   pile_segment_ = other.pile_segment_;
