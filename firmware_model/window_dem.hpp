@@ -86,7 +86,9 @@ struct WindowSettings {
   // Travel per segment before the measured deposit is laid. 0.5 mm is not the pass's steady
   // state: the pile settles over 6-10 mm, and a 3 / 6 mm warm-up takes 0.32 / 0.46 pp off the
   // held-out error, for 1.43 / 1.9 x the instructions of a layer, more than the 1 s allows
-  // (docs/accuracy.md, "The warm-up is not a steady state"; `recoat pareto` prices both).
+  // (docs/accuracy.md, "The warm-up is not a steady state"). Model version 9 reaches the steady
+  // pile another way (carry_pile, cold_warmup_mm, below); this is now the warm-up of a layer
+  // that starts from a carried pile, and of every segment after a layer's first.
   double warmup_mm = 0.5;
   // Travel per segment that is measured. One run's scatter is counting noise (its variance
   // goes as 1 / the stretch: raw sd 2.34 / 1.92 / 1.69 pp at 2 / 3 / 4 mm with E x 0.03, over
@@ -158,8 +160,9 @@ struct WindowSettings {
   // measures a transient, 2-3 pp too dense at 200 mm/s. So with carry_pile (1) the mobile sand
   // ahead of the blade's back face (the feed column, the slot, the pile and the gap), as it was
   // when the last segment's pile was dropped, is kept, and the next layer starts from it at the
-  // same place relative to the blade, without the prefeed: its warm-up then adapts a steady
-  // pile to new commands, and costs nothing more. This is a numerical start, not the printer's
+  // same place relative to the blade, without the prefeed: its 0.5 mm warm-up then adapts a
+  // steady pile to new commands. (A warm layer still costs 1.24 / 1.29 x version 8's layer at
+  // 120 / 200 mm/s, callgrind: its pile is full from the first step, where version 8's grew.) This is a numerical start, not the printer's
   // own state between passes (whose pile is pushed off the bed's end). It is carried only to a
   // layer of the same sand mix (the carried grains are the old mix) and only when the layer
   // before was measured in full; grains that would reach below the new layer's slab top (a
@@ -170,8 +173,8 @@ struct WindowSettings {
   // travel for the pile to settle from an empty start, so that a cold answer is the same steady
   // state as a warm one (6 mm: the pile's raw porosity is within its 16-seed noise of its 10 mm
   // value there at three corners of the design; docs/accuracy.md, "The warm-up is not a steady
-  // state"). Costs about 1.9 x a warm layer's instructions, on that layer only. Negative: the
-  // segment's warmup_mm (version 8).
+  // state"). Costs 1.49 / 1.61 x a warm layer's instructions at 120 / 200 mm/s (callgrind,
+  // `recoat predict`), on that layer only. Negative: the segment's warmup_mm (version 8).
   double cold_warmup_mm = 6.0;
   // A pile laid under other commands (speed, vibration or thickness) keeps a memory of them that
   // no warm-up clears: raw, 12 seeds a pair, a 0.22 mm layer after a 0.34 mm one is 2.2-2.7 pp

@@ -342,7 +342,7 @@ TEST_CASE("A window that adopts another's deposit lays the next layer as that on
   REQUIRE(run(other, c).porosity != expected);
 }
 
-TEST_CASE("A layer starts from the pile the layer before left, at no extra cost", "[window_dem]") {
+TEST_CASE("A layer starts from the pile the layer before left, and costs less than a cold start", "[window_dem]") {
   // The warm start (carry_pile, model version 9): the sand ahead of the blade's back face when
   // the last segment's pile was dropped is placed again, relative to the blade, at the next
   // layer's start, without the prefeed. The default cold warm-up (6 mm) is kept here, so a cold
@@ -373,13 +373,18 @@ TEST_CASE("A layer starts from the pile the layer before left, at no extra cost"
   CHECK(warm.porosity > 0.5);
   CHECK(warm.porosity < 0.95);
   // A thinner layer: the grains that would reach below its slab's top are left out, and the
-  // rest lays a layer as well.
+  // rest lays a layer as well. A twin with the same history places the same pile into a layer as
+  // thick as the one it was laid under: the thinner layer must place fewer of its spheres.
+  WindowDem twin(SandAndMachine{}, WindowSettings{});
+  run(twin, c);
+  run(twin, c);
   LayerCommands thin = commands(200, 100, 0.05, 0.22);
-  const WindowResult t = run(w, thin);
+  const WindowResult t = run(w, thin), same = run(twin, c);
   REQUIRE(t.error == PredictError::none);
+  REQUIRE(same.warm_start);
   CHECK(t.warm_start);
   CHECK(t.carried_spheres > 0);
-  CHECK(t.carried_spheres < warm.carried_spheres + 60);
+  CHECK(t.carried_spheres < same.carried_spheres);
   CHECK(t.porosity > 0.5);
   CHECK(t.porosity < 0.95);
   // Another sand mix does not start from the old mix's pile; a new job starts empty.
