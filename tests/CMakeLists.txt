@@ -70,6 +70,11 @@ add_test(NAME tools.merge_engine_seeds_pools_exactly
 add_test(NAME tools.engine_profile_pools_shapes
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/engine_profile_test.py)
 
+# tools/calibration/bed_depth_profile.py: the engine's bed as solid fraction along z, clumps
+# counted at their own volume (tests/tools/bed_depth_profile_test.py).
+add_test(NAME tools.bed_depth_profile_counts_exact_slab_volumes
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/bed_depth_profile_test.py)
+
 # The bridge across processes over udpm:// in a private network namespace, with the real
 # lcm-logger and lcm-logplayer (tests/bridge/udpm_test.sh); and SIGKILL at 20 random moments
 # (tests/bridge/sigkill_test.sh) on the demo job's log, written at build time.
