@@ -45,7 +45,11 @@ inline constexpr int kCalibrationFormatVersion = 1;
 //     began every layer from an empty hopper and measured after 0.5 mm, a transient 2-3 pp too
 //     dense at 200 mm/s; a cold layer (a job's first, a new mix) warms up over 6 mm
 //     (cold_warmup_mm; docs/accuracy.md, "Model version 9").
-inline constexpr int kRealtimeModelVersion = 9;
+// 10: the old layer moves: on a previous layer, its grains turn mobile 1.5 mm ahead of the blade
+//     (old_layer_mobile_ahead_mm), where 9 kept them fixed; a second layer on the reference job
+//     was 3.6-5.2 pp too dense, and is 0.3-2.2 (docs/accuracy.md, "Model version 10"). A first
+//     layer is the same bits as at 9.
+inline constexpr int kRealtimeModelVersion = 10;
 
 // Most window runs a prediction may average (RealtimePredictor's window_runs).
 inline constexpr int kMaxWindowRuns = 8;

@@ -78,8 +78,10 @@ double silica_number_fraction(const SandAndMachine& sand, double mass_fraction) 
 // stretch at it.
 constexpr double kMaxCommandSpeed_mm_s = 1000;
 
-enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2 };
+// kDormant: an old layer's grain, fixed until the blade comes near (old_layer_mobile_ahead_mm).
+enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2, kDormant = 3 };
 constexpr double kNoPileDrop = std::numeric_limits<double>::infinity();
+constexpr double kNever = std::numeric_limits<double>::infinity();  // no tile sphere lies above it
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
 enum Body : std::uint8_t { kSingle = 0, kDimerLead = 1, kDimerTail = 2 };
@@ -295,14 +297,20 @@ int WindowDem::add_sphere(double x, double y, double z, double r, std::uint8_t m
   material_[i] = material;
   state_[i] = state;
   body_[i] = kSingle;
-  const double rho = material == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
-  const double m = rho * 4.0 / 3.0 * kPi * r * r * r * volume_factor_[material];
-  mass_[i] = state == kMobile ? m : 0.0;
-  inv_mass_[i] = state == kMobile ? 1.0 / m : 0.0;
-  inv_inertia_[i] = state == kMobile ? 1.0 / (0.4 * m * r * r) : 0.0;
+  mass_[i] = inv_mass_[i] = inv_inertia_[i] = 0;
+  if (state == kMobile) give_mass(i);
   for (int k = 0; k < kSlots; ++k) slot_partner_[std::size_t(i) * kSlots + k] = -1;
   for (int w = 0; w < kWalls; ++w) wall_used_[std::size_t(i) * kWalls + w] = 0;
   return i;
+}
+
+void WindowDem::give_mass(int i) noexcept {
+  const double r = radius_[i];
+  const double rho = material_[i] == kSilica ? sand_.silica_density_kg_m3 : sand_.ceramsite_density_kg_m3;
+  const double m = rho * 4.0 / 3.0 * kPi * r * r * r * volume_factor_[material_[i]];
+  mass_[i] = m;
+  inv_mass_[i] = 1.0 / m;
+  inv_inertia_[i] = 1.0 / (0.4 * m * r * r);
 }
 
 int WindowDem::add_dimer(double x, double y, double z, double d, const double u[3]) noexcept {
@@ -370,7 +378,7 @@ void WindowDem::place_substrate(double y_to) noexcept {
   while (next_tile_y_ + tile_y_[tile_next_] < y_to && !overflow_) {
     const int k = tile_next_;
     add_sphere(tile_x_[k], next_tile_y_ + tile_y_[k], -thickness_m_ + tile_z_[k], tile_r_[k], tile_material_[k],
-               kSubstrate);
+               tile_z_[k] > mobile_tile_above_m_ ? kDormant : kSubstrate);
     if (++tile_next_ == tile_count_) {
       tile_next_ = 0;
       next_tile_y_ += tile_length_m_;
@@ -379,6 +387,14 @@ void WindowDem::place_substrate(double y_to) noexcept {
 }
 
 // Insertion sort of the tile by y: a few hundred spheres, once per run, no allocation.
+void WindowDem::wake_old_layer(double y_to) noexcept {
+  for (int i = 0; i < count_; ++i)
+    if (state_[i] == kDormant && y_[i] < y_to) {
+      state_[i] = kMobile;
+      give_mass(i);
+    }
+}
+
 void WindowDem::sort_tile() noexcept {
   for (int i = 1; i < tile_count_; ++i) {
     const double x = tile_x_[i], y = tile_y_[i], z = tile_z_[i], r = tile_r_[i];
@@ -945,7 +961,9 @@ bool WindowDem::keep_pile(double y_from, double y_blade, double vy_blade) noexce
   for (int i = 0; i < count_;) {
     const int n = body_[i] == kDimerLead ? 2 : 1;
     const double y = n == 1 ? y_[i] : 0.5 * (y_[i] + y_[i + 1]);  // a dimer by its centre, as retire()
-    if (state_[i] == kMobile && y > y_from) {
+    // Not the old layer's grains the pass has not reached (old_layer_mobile_ahead_mm): only what lies in
+    // this layer's slab is pile.
+    if (state_[i] == kMobile && y > y_from && (settings_.old_layer_mobile_ahead_mm < 0 || z_[i] - radius_[i] >= -thickness_m_)) {
       if (pile_count_ + n > room) {
         pile_count_ = 0;
         return false;
@@ -1010,11 +1028,21 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c, bool short_co
   const double h = c.thickness_mm;
   // A silica dimer is two spheres to step.
   const double spheres_per_grain = dimers_ ? 1 + silica_number_fraction(sand_, c.silica_mass_fraction) : 1.0;
+  // The old layer's grains that turn mobile (old_layer_mobile_ahead_mm), per mm of travel: its
+  // deposit's spheres centred in its slab, over the deposit's length.
+  double old_layer_per_mm = 0;
+  const double wake_mm = std::max(settings_.old_layer_mobile_ahead_mm, 0.0);
+  if (c.substrate == Substrate::previous_layer && have_previous_deposit_ && settings_.old_layer_mobile_ahead_mm >= 0 &&
+      !dimers_ && deposit_length_m_ > 0) {
+    int n = 0;
+    for (int k = 0; k < deposit_count_; ++k) n += deposit_z_[k] > -previous_thickness_m_ ? 1 : 0;
+    old_layer_per_mm = n / (deposit_length_m_ * 1e3);
+  }
   auto grains = [&](double active_mm) {
     const double volume_mm3 = settings_.width_mm *
                               (sand_.slot_width_mm * (sand_.slot_height_mm + settings_.feed_height_mm) +
                                1.5 * (sand_.slot_height_mm + h) + active_mm * h);
-    return 0.5 * volume_mm3 / grain_mm3;
+    return 0.5 * volume_mm3 / grain_mm3 + old_layer_per_mm * (wake_mm + active_mm);
   };
   // A warm start has no prefeed and the segment's warm-up; a cold one the prefeed and the cold
   // warm-up (carry_pile).
@@ -1082,7 +1110,11 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // The previous slab, dropped by h, now spans -h - h_prev .. -h; what lay below it (kept
     // down to a grain below the slab) is stood in for by the platform under that.
     platform_z_ = -thickness_m_ - previous_thickness_m_ - d_max_m_;
+    // The old layer is kept as spheres, not bodies, so with dimers it stays fixed: a dimer's two
+    // overlapping spheres woken apart would fly apart.
+    mobile_tile_above_m_ = settings_.old_layer_mobile_ahead_mm >= 0 && !dimers_ ? -previous_thickness_m_ : kNever;
   } else {
+    mobile_tile_above_m_ = kNever;
     make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
     platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;
   }
@@ -1120,6 +1152,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     if (!list_valid_ || list_may_miss_contact() || steps - built_at_ >= kRebuildSteps) {
       retire(measuring);
       place_substrate(rc.y_front + ahead_m_);
+      if (mobile_tile_above_m_ != kNever) wake_old_layer(rc.y_front + settings_.old_layer_mobile_ahead_mm * 1e-3);
       build_grid(rc.y_front);
       if (pile_drop_y_ == kNoPileDrop) feed(rc.y_front, rc.vy);
       find_pairs();

@@ -184,6 +184,20 @@ struct WindowSettings {
   // (cold_warmup_mm): the steady state of its own commands, at a cold layer's cost. 0 (the
   // default): it starts warm, since the bench's job changes its commands every layer.
   double cold_after_change = 0.0;
+  // On a previous layer, its grains (centres above the old slab's bottom) turn mobile when the
+  // blade's front face comes this close (mm), so that the pass can push and lift them as the
+  // full engine's does: there a second pass moves the first layer's grains in the measured
+  // stretch 0.31 mm forward on average, and more than half of them over a grain diameter. Fixed
+  // (model version 9), the window's second layer on the reference job was 3.6-5.2 pp too dense
+  // (mapped, 8 seeds, six points); with this, 0.3-2.2 (docs/accuracy.md, "Model version 10: the
+  // old layer moves"). 1.5 mm: the slot's width and half a millimetre, the pile's toe under the
+  // hopper's front wall; 3.5 mm (the whole window ahead) gives 1.20 against 1.54 pp rms over those
+  // points, within their noise, for 1.7-2.0 x a warm layer's instructions where 1.5 mm costs
+  // 1.1-1.2 x (callgrind, 120 / 200 mm/s). Farther ahead the old layer is fixed, as it lies
+  // undisturbed; the grains under it (the floor) stay fixed. Negative: the old layer stays fixed,
+  // as it does with silica dimers (silica_dimer_length > 0: the old layer is kept as spheres, and
+  // a dimer's two overlapping spheres woken apart would fly apart).
+  double old_layer_mobile_ahead_mm = 1.5;
   int capacity = 3000;            // spheres reserved (mobile + frozen + floor)
   std::uint64_t seed = 1;
 
@@ -207,7 +221,7 @@ struct WindowSettingField {
   double absent = std::numeric_limits<double>::quiet_NaN();
   bool added_later() const { return !std::isnan(absent); }
 };
-inline constexpr std::array<WindowSettingField, 18> kWindowSettingFields = {{
+inline constexpr std::array<WindowSettingField, 19> kWindowSettingFields = {{
     {"width_mm", &WindowSettings::width_mm},
     {"feed_height_mm", &WindowSettings::feed_height_mm},
     {"feed_trials_per_mm2_us", &WindowSettings::feed_trials_per_mm2_us},
@@ -226,6 +240,7 @@ inline constexpr std::array<WindowSettingField, 18> kWindowSettingFields = {{
     {"carry_pile", &WindowSettings::carry_pile, 0.0},                   // model version 9; 0: empty starts
     {"cold_warmup_mm", &WindowSettings::cold_warmup_mm, -1.0},          // model version 9; < 0: warmup_mm
     {"cold_after_change", &WindowSettings::cold_after_change, 0.0},     // model version 9; 0: warm after a change
+    {"old_layer_mobile_ahead_mm", &WindowSettings::old_layer_mobile_ahead_mm, -1.0},  // model version 10; < 0: fixed
 }};
 
 // What one run of the window measured.
@@ -310,6 +325,9 @@ class WindowDem {
   void integrate_dimer(int a, double dt) noexcept;
   void make_floor_tile(double tile_length_m) noexcept;
   void place_substrate(double y_to) noexcept;
+  // The old layer's dormant grains short of y_to turn mobile (old_layer_mobile_ahead_mm).
+  void wake_old_layer(double y_to) noexcept;
+  void give_mass(int i) noexcept;  // a mobile sphere's mass and inverses from its radius and material
   void sort_tile() noexcept;
   int cell_index(double x, double y, double z) const noexcept;
   void build_grid(double y_blade) noexcept;
@@ -404,6 +422,7 @@ class WindowDem {
   std::vector<std::uint8_t> tile_material_;
   int tile_count_ = 0, tile_next_ = 0;
   double tile_length_m_ = 0, next_tile_y_ = 0, platform_z_ = 0;
+  double mobile_tile_above_m_ = 0;  // tile spheres whose centre lies above this (z rel. -h) may turn mobile
   // The last measured stretch of this layer, kept as the next layer's substrate.
   std::vector<double> deposit_x_, deposit_y_, deposit_z_, deposit_r_;
   std::vector<std::uint8_t> deposit_material_;

@@ -206,6 +206,9 @@ TEST_CASE("The settings hash ties a calibration to the model, not to the sample"
   b = a;
   b.silica_dimer_length = 1.214;
   REQUIRE(a.hash() != b.hash());
+  b = a;
+  b.old_layer_mobile_ahead_mm = 3.5;
+  REQUIRE(a.hash() != b.hash());
 }
 
 TEST_CASE("The window measures the deposit its pass lays, however far back grains are dropped", "[window_dem]") {
@@ -318,6 +321,44 @@ TEST_CASE("A layer on the previous layer uses that layer as its substrate", "[wi
   REQUIRE(second.bins > 0);
   // A different substrate gives a different layer (the same commands otherwise).
   REQUIRE(second.porosity != again.porosity);
+}
+
+TEST_CASE("The old layer's grains move under the next pass, and a first layer is the same bits", "[window_dem]") {
+  // Model version 10 (old_layer_mobile_ahead_mm): on a previous layer the old layer's grains turn
+  // mobile as the blade nears, as the full engine's move under its second pass; the window's
+  // second layer then comes out more porous (its sand sinks into and pushes the old layer, where
+  // it lay on top of a fixed one: 3.6-5.2 pp mapped on the reference job, docs/accuracy.md).
+  // A twin with a fixed old layer (-1) lays the same first layer, bit for bit (the setting acts
+  // on a previous layer only, so a calibration on first layers holds), then a denser second.
+  // At the defaults the raw difference is 5.3 pp at 120 mm/s, silica 0.1 (8 seeds); in these
+  // short runs (a 0.5 mm cold warm-up, 3 mm measured) 2.5 pp over 3 seeds (0.871 against 0.846),
+  // whose noise is about 1 pp (one run's sd 1.2-1.6 pp): the check is 2 pp.
+  double moving = 0, fixed = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    WindowSettings s = quick_settings(), f = quick_settings();
+    s.measure_mm = f.measure_mm = 3.0;
+    s.seed = f.seed = seed;
+    f.old_layer_mobile_ahead_mm = -1;
+    WindowDem w(SandAndMachine{}, s), twin(SandAndMachine{}, f);
+    LayerCommands c = commands(120);
+    c.silica_mass_fraction = 0.1;
+    const WindowResult first = w.run(c, 0.5, Clock::time_point::max());
+    const WindowResult twin_first = twin.run(c, 0.5, Clock::time_point::max());
+    REQUIRE(first.error == PredictError::none);
+    REQUIRE(std::memcmp(&first.porosity, &twin_first.porosity, sizeof(double)) == 0);
+    c.layer = 1;
+    c.substrate = Substrate::previous_layer;
+    // The plan counts the old layer's grains that turn mobile.
+    REQUIRE(w.estimated_particle_steps(c) > twin.estimated_particle_steps(c));
+    const WindowResult second = w.run(c, 0.5, Clock::time_point::max());
+    const WindowResult twin_second = twin.run(c, 0.5, Clock::time_point::max());
+    REQUIRE(second.error == PredictError::none);
+    REQUIRE(twin_second.error == PredictError::none);
+    moving += second.porosity / 3;
+    fixed += twin_second.porosity / 3;
+  }
+  INFO("second layer, raw: old layer mobile " << moving << ", fixed " << fixed);
+  CHECK(moving > fixed + 0.02);
 }
 
 TEST_CASE("A window that adopts another's deposit lays the next layer as that one would", "[window_dem]") {

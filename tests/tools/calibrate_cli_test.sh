@@ -57,7 +57,7 @@ assert rise["sd"] > 0 and abs(rise["mean"]) < 50, rise
 assert rise["map_scale"] == j["window_mean_maps"][0]["scale"], (rise, j["window_mean_maps"])
 assert abs(j["fitted_previous_layer_offset"] - rise["mean"] / 100 * rise["map_scale"]) < 1e-12, j["fitted_previous_layer_offset"]
 cal = json.load(open(j["calibration_file"]))
-assert cal["model_version"] == 9 and cal["calibration"]["fitted_previous_layer_offset"] == j["fitted_previous_layer_offset"]
+assert cal["model_version"] == 10 and cal["calibration"]["fitted_previous_layer_offset"] == j["fitted_previous_layer_offset"]
 PY
 # The map study reads this output: with K = 1 its least-squares map on the single runs is the
 # calibration's own map (the raw runs recovered through that map, refitted the same way).
