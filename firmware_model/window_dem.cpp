@@ -386,7 +386,7 @@ void WindowDem::place_substrate(double y_to) noexcept {
   }
 }
 
-// Insertion sort of the tile by y: a few hundred spheres, once per run, no allocation.
+// At each list build, before the grid and the pairs are made from the states.
 void WindowDem::wake_old_layer(double y_to) noexcept {
   for (int i = 0; i < count_; ++i)
     if (state_[i] == kDormant && y_[i] < y_to) {
@@ -395,6 +395,7 @@ void WindowDem::wake_old_layer(double y_to) noexcept {
     }
 }
 
+// Insertion sort of the tile by y: a few hundred spheres, once per run, no allocation.
 void WindowDem::sort_tile() noexcept {
   for (int i = 1; i < tile_count_; ++i) {
     const double x = tile_x_[i], y = tile_y_[i], z = tile_z_[i], r = tile_r_[i];

@@ -11,7 +11,8 @@
 //    insertion trials in time (`feed_trials_per_mm2_us`);
 //  - what the layer is spread on: a monolayer of fixed grains whose tops are at z = -h, on the
 //    platform one grain diameter lower (the rough floor of sim/process/rough_floor.hpp, placed
-//    as the full engine places it), or the layer this core laid before, dropped by h;
+//    as the full engine places it), or the layer this core laid before, dropped by h, whose
+//    grains turn mobile as the blade nears (model version 10: the pass pushes them along);
 //  - spheres only: the silica clumps' shape is stood in for by a rolling friction (calibrated);
 //  - Hertz-Mindlin contacts and the constant-directional-torque rolling friction on the same
 //    contact-law headers as the full engine (firmware_model/contact/), with the Young's modulus
