@@ -81,7 +81,6 @@ constexpr double kMaxCommandSpeed_mm_s = 1000;
 // kDormant: an old layer's grain, fixed until the blade comes near (old_layer_mobile_ahead_mm).
 enum State : std::uint8_t { kMobile = 0, kFrozen = 1, kSubstrate = 2, kDormant = 3 };
 constexpr double kNoPileDrop = std::numeric_limits<double>::infinity();
-constexpr double kNever = std::numeric_limits<double>::infinity();  // no tile sphere lies above it
 enum Material : std::uint8_t { kCeramsite = 0, kSilica = 1 };
 enum Wall : int { kBlade = 0, kFrontWall = 1, kPlatform = 2 };
 enum Body : std::uint8_t { kSingle = 0, kDimerLead = 1, kDimerTail = 2 };
@@ -313,6 +312,14 @@ void WindowDem::give_mass(int i) noexcept {
   inv_inertia_[i] = 1.0 / (0.4 * m * r * r);
 }
 
+// Whether every sphere of the body at `first` (n spheres) lies at or above z_min: the pile is what
+// lies in a layer's slab, not what sank into the layer under it (keep_pile, place_pile).
+static bool body_above(const std::vector<double>& z, const std::vector<double>& r, int first, int n, double z_min) {
+  for (int k = first; k < first + n; ++k)
+    if (z[k] - r[k] < z_min) return false;
+  return true;
+}
+
 int WindowDem::add_dimer(double x, double y, double z, double d, const double u[3]) noexcept {
   if (count_ + 2 > settings_.capacity) {
     overflow_ = true;
@@ -378,7 +385,7 @@ void WindowDem::place_substrate(double y_to) noexcept {
   while (next_tile_y_ + tile_y_[tile_next_] < y_to && !overflow_) {
     const int k = tile_next_;
     add_sphere(tile_x_[k], next_tile_y_ + tile_y_[k], -thickness_m_ + tile_z_[k], tile_r_[k], tile_material_[k],
-               tile_z_[k] > mobile_tile_above_m_ ? kDormant : kSubstrate);
+               old_layer_wakes_ && in_old_slab(tile_z_[k]) ? kDormant : kSubstrate);
     if (++tile_next_ == tile_count_) {
       tile_next_ = 0;
       next_tile_y_ += tile_length_m_;
@@ -945,6 +952,13 @@ void WindowDem::adopt_deposit(const WindowDem& other) noexcept {
   have_pile_ = other.have_pile_ && m == other.pile_count_;
 }
 
+bool WindowDem::wakes_old_layer(const LayerCommands& c) const noexcept {
+  // The old layer is kept as spheres, not bodies, so with dimers it stays fixed: a dimer's two
+  // overlapping spheres woken apart would fly apart.
+  return c.substrate == Substrate::previous_layer && have_previous_deposit_ && settings_.old_layer_mobile_ahead_mm >= 0 &&
+         !dimers_;
+}
+
 bool WindowDem::will_carry_pile(const LayerCommands& c) const noexcept {
   return settings_.carry_pile > 0 && have_pile_ && c.silica_mass_fraction == pile_silica_mass_fraction_ &&
          !(settings_.cold_after_change > 0 && pile_laid_under_other_commands(c));
@@ -962,9 +976,9 @@ bool WindowDem::keep_pile(double y_from, double y_blade, double vy_blade) noexce
   for (int i = 0; i < count_;) {
     const int n = body_[i] == kDimerLead ? 2 : 1;
     const double y = n == 1 ? y_[i] : 0.5 * (y_[i] + y_[i + 1]);  // a dimer by its centre, as retire()
-    // Not the old layer's grains the pass has not reached (old_layer_mobile_ahead_mm): only what lies in
-    // this layer's slab is pile.
-    if (state_[i] == kMobile && y > y_from && (settings_.old_layer_mobile_ahead_mm < 0 || z_[i] - radius_[i] >= -thickness_m_)) {
+    // Only what lies in this layer's slab is pile: not the old layer's grains the pass has woken
+    // (old_layer_mobile_ahead_mm) and left where they lay, nor a grain sunk into the layer under.
+    if (state_[i] == kMobile && y > y_from && body_above(z_, radius_, i, n, -thickness_m_)) {
       if (pile_count_ + n > room) {
         pile_count_ = 0;
         return false;
@@ -990,9 +1004,7 @@ int WindowDem::place_pile(double vy_blade) noexcept {
   int placed = 0;
   for (int q = 0; q < pile_count_;) {
     const int n = pile_body_[q] == kDimerLead ? 2 : 1;
-    bool inside = true;  // no sphere of the body reaches below this layer's slab top
-    for (int k = q; k < q + n; ++k) inside = inside && pile_z_[k] - pile_radius_[k] >= -thickness_m_;
-    if (!inside) {
+    if (!body_above(pile_z_, pile_radius_, q, n, -thickness_m_)) {  // below this layer's slab top (a thinner layer)
       q += n;
       continue;
     }
@@ -1033,10 +1045,9 @@ double WindowDem::estimated_particle_steps(const LayerCommands& c, bool short_co
   // deposit's spheres centred in its slab, over the deposit's length.
   double old_layer_per_mm = 0;
   const double wake_mm = std::max(settings_.old_layer_mobile_ahead_mm, 0.0);
-  if (c.substrate == Substrate::previous_layer && have_previous_deposit_ && settings_.old_layer_mobile_ahead_mm >= 0 &&
-      !dimers_ && deposit_length_m_ > 0) {
+  if (wakes_old_layer(c) && deposit_length_m_ > 0) {
     int n = 0;
-    for (int k = 0; k < deposit_count_; ++k) n += deposit_z_[k] > -previous_thickness_m_ ? 1 : 0;
+    for (int k = 0; k < deposit_count_; ++k) n += in_old_slab(deposit_z_[k]) ? 1 : 0;
     old_layer_per_mm = n / (deposit_length_m_ * 1e3);
   }
   auto grains = [&](double active_mm) {
@@ -1101,6 +1112,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
   // The substrate: this core's previous deposit dropped by h, or the rough floor.
   count_ = 0;
   const bool on_previous = c.substrate == Substrate::previous_layer && have_previous_deposit_;
+  old_layer_wakes_ = wakes_old_layer(c);  // before the deposit is handed over below
   if (on_previous) {
     tile_count_ = deposit_count_;
     for (int k = 0; k < deposit_count_; ++k) {
@@ -1111,11 +1123,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     // The previous slab, dropped by h, now spans -h - h_prev .. -h; what lay below it (kept
     // down to a grain below the slab) is stood in for by the platform under that.
     platform_z_ = -thickness_m_ - previous_thickness_m_ - d_max_m_;
-    // The old layer is kept as spheres, not bodies, so with dimers it stays fixed: a dimer's two
-    // overlapping spheres woken apart would fly apart.
-    mobile_tile_above_m_ = settings_.old_layer_mobile_ahead_mm >= 0 && !dimers_ ? -previous_thickness_m_ : kNever;
   } else {
-    mobile_tile_above_m_ = kNever;
     make_floor_tile(std::max(2e-3, 8 * sand_.floor_grain_diameter_mm * 1e-3));
     platform_z_ = -thickness_m_ - sand_.floor_grain_diameter_mm * 1e-3 * settings_.particle_scale;
   }
@@ -1153,7 +1161,7 @@ WindowResult WindowDem::run(const LayerCommands& c, double silica_rolling_fricti
     if (!list_valid_ || list_may_miss_contact() || steps - built_at_ >= kRebuildSteps) {
       retire(measuring);
       place_substrate(rc.y_front + ahead_m_);
-      if (mobile_tile_above_m_ != kNever) wake_old_layer(rc.y_front + settings_.old_layer_mobile_ahead_mm * 1e-3);
+      if (old_layer_wakes_) wake_old_layer(rc.y_front + settings_.old_layer_mobile_ahead_mm * 1e-3);
       build_grid(rc.y_front);
       if (pile_drop_y_ == kNoPileDrop) feed(rc.y_front, rc.vy);
       find_pairs();

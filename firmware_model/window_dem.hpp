@@ -423,7 +423,11 @@ class WindowDem {
   std::vector<std::uint8_t> tile_material_;
   int tile_count_ = 0, tile_next_ = 0;
   double tile_length_m_ = 0, next_tile_y_ = 0, platform_z_ = 0;
-  double mobile_tile_above_m_ = 0;  // tile spheres whose centre lies above this (z rel. -h) may turn mobile
+  // This run's old layer turns mobile as the blade nears (wakes_old_layer): its grains centred in
+  // its slab (in_old_slab, z relative to the slab's top) are placed dormant.
+  bool old_layer_wakes_ = false;
+  bool wakes_old_layer(const LayerCommands& c) const noexcept;
+  bool in_old_slab(double z_m) const noexcept { return z_m > -previous_thickness_m_; }
   // The last measured stretch of this layer, kept as the next layer's substrate.
   std::vector<double> deposit_x_, deposit_y_, deposit_z_, deposit_r_;
   std::vector<std::uint8_t> deposit_material_;

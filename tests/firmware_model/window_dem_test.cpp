@@ -330,7 +330,8 @@ TEST_CASE("The old layer's grains move under the next pass, and a first layer is
   // it lay on top of a fixed one: 3.6-5.2 pp mapped on the reference job, docs/accuracy.md).
   // A twin with a fixed old layer (-1) lays the same first layer, bit for bit (the setting acts
   // on a previous layer only, so a calibration on first layers holds), then a denser second.
-  // At the defaults the raw difference is 5.3 pp at 120 mm/s, silica 0.1 (8 seeds); in these
+  // At the defaults the raw difference is 4.2 pp at 120 mm/s, silica 0.1 (8 seeds; 5.35 with the
+  // whole old layer mobile, docs/accuracy.md, "Where a second layer's sand lies"); in these
   // short runs (a 0.5 mm cold warm-up, 3 mm measured) 2.5 pp over 3 seeds (0.871 against 0.846),
   // whose noise is about 1 pp (one run's sd 1.2-1.6 pp): the check is 2 pp.
   double moving = 0, fixed = 0;
