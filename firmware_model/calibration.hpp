@@ -79,14 +79,18 @@ struct Calibration {
   // The reduced core's free parameters.
   // Shape stand-in: the rolling friction the silica spheres carry in place of the clumps' shape.
   double silica_rolling_friction = 0.15;
-  // Full-engine porosity ~ offset + scale * window porosity (least squares over the points).
+  // Full-engine porosity ~ offset + scale * window porosity: least squares over the points of
+  // the engine's porosity on the window's seed mean (calibration_fit.hpp; files written before
+  // 2026-12-22 fitted it over single runs, which shrinks it).
   double window_offset = 0;
   double window_scale = 1;
-  double window_residual_sd = 0;  // of the mapped window porosity against the full engine
+  double window_residual_sd = 0;  // of one mapped window run against the full engine
 
-  // Maps for the mean of K window runs (K = 2 .. kMaxWindowRuns; index K - 1; runs == 0: not
-  // fitted), each fitted on K-run means: one run's map is shrunk by its scatter (scale ~0.6),
-  // the mean's is not (~1), so a mean must not go through one run's map (docs/accuracy.md).
+  // The map for the mean of K window runs (K = 2 .. kMaxWindowRuns; index K - 1; runs == 0: not
+  // fitted) and the scatter of such a mean about the engine. Fitted since 2026-12-22 as the
+  // same curve as one run's, the residual_sd K's own; an older file's were fitted on K-run
+  // means, less shrunk than its one-run map (docs/accuracy.md, "One curve for one run and a
+  // mean").
   struct MeanMap {
     int runs = 0;
     double offset = 0, scale = 1, residual_sd = 0;

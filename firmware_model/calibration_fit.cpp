@@ -36,6 +36,13 @@ LinearMap fit_linear_map(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   return {ab(0), ab(1), residual_sd(y - B * ab, 2)};
 }
 
+// The scatter of runs (or means of runs) x about a map fitted elsewhere, against the engine's y:
+// the residual sd with the map's two parameters taken off.
+double mapped_residual_sd(const LinearMap& map, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+  const Eigen::VectorXd residual = y - (Eigen::VectorXd::Constant(x.size(), map.offset) + map.scale * x);
+  return residual_sd(residual, 2);
+}
+
 }  // namespace
 
 // A fixed generator (std::mt19937_64, specified by the standard) keeps the shares the same on
@@ -100,7 +107,14 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   // stand-in is there to get the responses right, and one run's scatter is counting noise that no
   // rolling friction removes (until model version 5 the choice was on single runs, whose
   // residual is mostly that noise: 1.94-2.06 pp over the candidates, within its own noise).
-  // The kept candidate's single-run map is then fitted for one-run answers.
+  // That map of the seed means is the calibration curve every answer goes through, one run's
+  // and a mean's alike: one run is the curve's input with counting noise added, and a map fitted
+  // on single runs is flattened by that noise (regression dilution; Fuller, Measurement Error
+  // Models, 1987, sec. 1.1: the slope shrinks by var(true) / (var(true) + var(noise)), 0.76
+  // against 0.90 at model version 10). Such a shrunk map is best for one run on the grid's own
+  // points, but pulls every answer toward the grid's mean: a second layer (0.92-0.98) came out
+  // 0.4-1.8 pp too dense, the thick slow corner (0.78) 3.3 too porous (docs/accuracy.md,
+  // "One curve for one run and a mean"). Most layers of a job are off the grid that way.
   std::vector<WindowDem> windows;
   windows.reserve(std::size_t(window_seeds));
   for (int k = 0; k < window_seeds; ++k) windows.emplace_back(sand, window_seed_settings(settings, k));
@@ -111,6 +125,7 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_raw(rows);
   std::vector<double> best_rise;
+  LinearMap best_curve;
   const int rise_seeds = std::min(window_seeds, substrate_rise_seeds);
   if (report) *report = {};
   const auto failed = [&](int i, int k, const std::string& where, PredictError e) {
@@ -140,33 +155,34 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
           rise.push_back(second.porosity - r.result.porosity);
         }
       }
-    const LinearMap one_run = fit_linear_map(raw, y_runs);
     Eigen::VectorXd seed_means(n);
     for (int i = 0; i < n; ++i) seed_means(i) = raw.segment(i * window_seeds, window_seeds).mean();
-    const double mean_sd = fit_linear_map(seed_means, y).residual_sd;
+    const LinearMap curve = fit_linear_map(seed_means, y);
+    const double one_run_sd = mapped_residual_sd(curve, raw, y_runs);
     if (report) {
       report->rolling_candidates.push_back(mu_r);
-      report->residual_sd.push_back(one_run.residual_sd);
-      report->seed_mean_residual_sd.push_back(mean_sd);
+      report->residual_sd.push_back(one_run_sd);
+      report->seed_mean_residual_sd.push_back(curve.residual_sd);
     }
     candidate_seed_means.push_back(seed_means);
-    if (mean_sd < best) {
-      best = mean_sd;
+    if (curve.residual_sd < best) {
+      best = curve.residual_sd;
       best_raw = raw;
       best_rise = rise;
+      best_curve = curve;
       cal.silica_rolling_friction = mu_r;
-      cal.window_offset = one_run.offset;
-      cal.window_scale = one_run.scale;
-      cal.window_residual_sd = one_run.residual_sd;
+      cal.window_offset = curve.offset;
+      cal.window_scale = curve.scale;
+      cal.window_residual_sd = one_run_sd;
     }
   }
   if (report && rolling_candidates.size() > 1)
     report->choice_bootstrap_share = choice_bootstrap_share(candidate_seed_means, y, kChoiceResamples);
 
-  // Maps for K-run means (K = 2 .. kMaxWindowRuns, as far as the seeds allow): each point's
-  // seeds in disjoint groups of K consecutive ones, one mean per group, least squares over
-  // (point, group) against the engine. At least two groups per point, so that the map sees the
-  // means' scatter and not one draw of it.
+  // K-run means (K = 2 .. kMaxWindowRuns, as far as the seeds allow) go through the same curve;
+  // what K changes is their scatter about it: each point's seeds in disjoint groups of K
+  // consecutive ones, one mean per group, the residual sd over (point, group) against the
+  // engine. At least two groups per point, so that it sees the means' scatter and not one draw.
   for (int K = 2; K <= kMaxWindowRuns && 2 * K <= window_seeds; ++K) {
     const int groups = window_seeds / K;
     Eigen::VectorXd means(n * groups), y_means(n * groups);
@@ -175,24 +191,20 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
         means(i * groups + g) = best_raw.segment(i * window_seeds + g * K, K).mean();
         y_means(i * groups + g) = points[std::size_t(i)].porosity;
       }
-    const LinearMap fit = fit_linear_map(means, y_means);
     Calibration::MeanMap& m = cal.mean_maps[std::size_t(K - 1)];
     m.runs = K;
-    m.offset = fit.offset;
-    m.scale = fit.scale;
-    m.residual_sd = fit.residual_sd;
+    m.offset = best_curve.offset;
+    m.scale = best_curve.scale;
+    m.residual_sd = mapped_residual_sd(best_curve, means, y_means);
   }
   cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
 
   // The fitted tier's substrate offset: the window's mean raw rise, in engine porosity by the
-  // slope of the map for the mean of the most runs. One run's map is flattened by that run's
-  // scatter (regression dilution: 0.75 against 0.93 for 8-run means in the calibration of
-  // model version 7), and the rise is a difference of expected values, so the least diluted
-  // slope is the right one.
+  // curve's slope (a difference of expected values, which the curve maps undiluted).
   double rise_mean = 0;
   for (double d : best_rise) rise_mean += d;
   if (!best_rise.empty()) rise_mean /= double(best_rise.size());
-  const double rise_scale = cal.map_for(cal.usable_runs(kMaxWindowRuns)).scale;
+  const double rise_scale = cal.window_scale;
   cal.fitted_previous_layer_offset = rise_scale * rise_mean;
 
   // The fast tier: ordinary least squares on the basis (QR, for conditioning), a point on a

@@ -42,7 +42,7 @@ struct CalibrationFitReport {
   // At the chosen rolling friction, per first-layer point and seed (up to kSubstrateRiseSeeds):
   // the raw porosity of the next like layer less that of the first.
   std::vector<double> substrate_rise_raw;
-  // The map scale that turned their mean into the offset (that of the map for the most runs).
+  // The map scale that turned their mean into the offset (the curve's, window_scale).
   double substrate_rise_map_scale = 0;
   double window_seconds = 0;  // wall time of all window runs
 };
@@ -98,14 +98,14 @@ inline constexpr int kSubstrateRiseSeeds = 8;
 WindowSettings window_seed_settings(const WindowSettings& settings, int k);
 
 // Fits the fast tier (linear least squares on fit_basis) and the window map: for each candidate
-// silica rolling friction runs the window at every point (after the layers beneath it) with `window_seeds` seeds, fits
-// offset + scale by least squares over every (point, seed) run against the point's engine
-// porosity, and keeps the candidate whose seed means a map brings closest to the engine (the
-// stand-in's systematic error; model version 5, before it the single runs' residual). A
-// real-time answer is one run of one seed, so the single-run map is the one that is best for
-// one run, and its residual sd is one run's error; more seeds only make the fit itself less
-// noisy. With window_seeds >= 2K it also fits
-// the map for the mean of K runs (Calibration::mean_maps, K up to kMaxWindowRuns). On its first
+// silica rolling friction runs the window at every point (after the layers beneath it) with
+// `window_seeds` seeds, fits offset + scale by least squares of the points' engine porosities
+// on their window seed means (the calibration curve), and keeps the candidate whose curve comes
+// closest to the engine (the stand-in's systematic error; model version 5, before it the single
+// runs' residual). One run and a mean of K runs go through that one curve, so that an answer
+// off the grid is not pulled toward the grid's mean; the curve's scatter of single runs is
+// window_residual_sd, that of K-run means their MeanMap's residual_sd (K up to kMaxWindowRuns,
+// with window_seeds >= 2K). More seeds make the curve less noisy, not one run. On its first
 // kSubstrateRiseSeeds seeds, each first-layer point also lays the next like layer: the mean rise,
 // by the slope of the map for the most runs, is the fitted tier's substrate offset, and the
 // tier's least squares takes previous-layer points less it (substrate_rise_seeds 0: no second

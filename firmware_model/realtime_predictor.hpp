@@ -5,7 +5,8 @@
 //  - window_dem: the reduced-order DEM at this predictor's WindowSettings, its raw porosity
 //    mapped through the calibration (offset + scale) when one is loaded; with window_runs K > 1
 //    the mean of up to K runs of seeds seed .. seed + K - 1 (as many as the deadline allows and
-//    the calibration has a map for), mapped by the calibration's map for K-run means. Each seed
+//    the calibration has a map for), mapped by the calibration's map for K-run means (the same
+//    curve as one run's in a file fitted since 2026-12-22, with its own scatter). Each seed
 //    is its own window with its own previous layer; one that sits a layer out takes the first
 //    one's deposit.
 //    With `pool_earlier_layers` the mean also takes the window runs of this job's latest layers

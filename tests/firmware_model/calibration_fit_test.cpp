@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 
 using namespace recoat::firmware;
 
@@ -187,4 +188,47 @@ TEST_CASE("The choice's bootstrap counts, over resamples of the points, which ca
   CHECK(split[1] > 0.05);
   CHECK(split[0] + split[1] == Approx(1.0).epsilon(1e-12));
   CHECK(choice_bootstrap_share({scattered, scattered_too}, y, 500) == split);
+}
+
+TEST_CASE("One run and a mean of runs go through one curve, the engine's porosity on the window's seed means",
+          "[calibration]") {
+  // Seven points, four seeds, no second layers. The map must be the least squares of the
+  // engine's values on the seed means (closed form below), not on single runs, whose scatter
+  // would flatten it (regression dilution); the 2-run map is the same curve; the residual sds
+  // are the single runs' and the 2-run means' scatter about it (n - 2).
+  const WindowSettings settings = short_window();
+  const SandAndMachine sand;
+  const std::vector<CalibrationPoint> points = small_design(7);
+  CalibrationFitReport report;
+  const Calibration cal = fit_calibration(points, settings, sand, {0.15}, &report, 4, 0);
+  REQUIRE(report.window_raw.size() == 7);
+  double mx = 0, my = 0;
+  for (int i = 0; i < 7; ++i) {
+    mx += report.window_raw[std::size_t(i)] / 7;
+    my += points[std::size_t(i)].porosity / 7;
+  }
+  double sxx = 0, sxy = 0;
+  for (int i = 0; i < 7; ++i) {
+    sxx += (report.window_raw[std::size_t(i)] - mx) * (report.window_raw[std::size_t(i)] - mx);
+    sxy += (report.window_raw[std::size_t(i)] - mx) * (points[std::size_t(i)].porosity - my);
+  }
+  const double scale = sxy / sxx, offset = my - scale * mx;
+  CHECK(cal.window_scale == Approx(scale).epsilon(1e-9));
+  CHECK(cal.window_offset == Approx(offset).margin(1e-9));
+
+  double one_run = 0, two_run = 0;
+  for (int i = 0; i < 7; ++i) {
+    const std::vector<double>& runs = report.window_raw_runs[std::size_t(i)];
+    REQUIRE(runs.size() == 4);
+    for (double r : runs) one_run += std::pow(points[std::size_t(i)].porosity - (offset + scale * r), 2);
+    for (int g = 0; g < 2; ++g)
+      two_run += std::pow(points[std::size_t(i)].porosity - (offset + scale * 0.5 * (runs[2 * g] + runs[2 * g + 1])), 2);
+  }
+  CHECK(cal.window_residual_sd == Approx(std::sqrt(one_run / (28 - 2))).epsilon(1e-9));
+  const Calibration::MeanMap two = cal.map_for(2);
+  REQUIRE(two.runs == 2);
+  CHECK(two.offset == cal.window_offset);
+  CHECK(two.scale == cal.window_scale);
+  CHECK(two.residual_sd == Approx(std::sqrt(two_run / (14 - 2))).epsilon(1e-9));
+  CHECK(cal.map_for(3).runs == 1);  // 4 seeds: no two groups of 3
 }

@@ -59,25 +59,25 @@ assert abs(j["fitted_previous_layer_offset"] - rise["mean"] / 100 * rise["map_sc
 cal = json.load(open(j["calibration_file"]))
 assert cal["model_version"] == 10 and cal["calibration"]["fitted_previous_layer_offset"] == j["fitted_previous_layer_offset"]
 PY
-# The map study reads this output: with K = 1 its least-squares map on the single runs is the
-# calibration's own map (the raw runs recovered through that map, refitted the same way).
+# The map study reads this output: its curve, fitted on the means of all the window seeds (the
+# raw runs recovered through the calibration's own map), is the calibration's map.
 study=$(python3 "$(dirname "$0")/../../tools/calibration/window_map_study.py" "$dir/out.json")
 python3 - "$dir/out.json" "$study" <<'PY'
 import json, re, sys
 j = json.load(open(sys.argv[1]))
-m = re.search(r"^1 \| (-?[\d.]+) \+ (-?[\d.]+) x window", sys.argv[2], re.M)
+m = re.search(r"^curve \| (-?[\d.]+) \+ (-?[\d.]+) x window", sys.argv[2], re.M)
 assert m, sys.argv[2]
 assert abs(float(m[1]) - j["window_offset"]) < 6e-4 and abs(float(m[2]) - j["window_scale"]) < 6e-4, (m.groups(), j["window_offset"], j["window_scale"])
 assert "map with command terms" in sys.argv[2], sys.argv[2]
-# With 4 seeds calibrate fits the map for 2-run means (2 groups per point) and no other; the study
-# fits the same map on the same groups from the same runs: they must agree, map and rms.
+# With 4 seeds calibrate has a map for 2-run means (2 groups per point) and no other: the same
+# curve, and the study's rms of the same groups through it must agree with calibrate's.
 maps = j["window_mean_maps"]
 assert [m["runs"] for m in maps] == [2], maps
-m2 = re.search(r"^2 \| (-?[\d.]+) \+ (-?[\d.]+) x window \| ([\d.]+) \| ([\d.]+)", sys.argv[2], re.M)
+assert maps[0]["offset"] == j["window_offset"] and maps[0]["scale"] == j["window_scale"], maps
+m2 = re.search(r"^2 \| ([\d.]+) \| ([\d.]+)", sys.argv[2], re.M)
 assert m2, sys.argv[2]
-assert abs(float(m2[1]) - maps[0]["offset"]) < 6e-4 and abs(float(m2[2]) - maps[0]["scale"]) < 6e-4, (m2.groups(), maps[0])
-assert abs(float(m2[3]) - maps[0]["grid_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
-assert abs(float(m2[4]) - maps[0]["validation_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
+assert abs(float(m2[1]) - maps[0]["grid_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
+assert abs(float(m2[2]) - maps[0]["validation_rms_error_pp"]) < 6e-3, (m2.groups(), maps[0])
 assert 0 < maps[0]["residual_sd"] < 0.1, maps[0]
 PY
 # The file it wrote is this build's: predict loads it.

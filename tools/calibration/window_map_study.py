@@ -2,14 +2,16 @@
 """Two studies of the window DEM's calibration map, from the output of `recoat calibrate --json`
 (docs/accuracy.md, "More engine seeds, and where the window's error comes from"):
 
-1. Averaging K window seeds: the offset + scale map fitted by least squares on the means of K
-   consecutive window seeds per calibration point (instead of on single runs; seeds // K means
-   per point, so with 6 seeds K = 4 uses the first 4), and the rms error
-   of those means on the grid and on the held-out points (first layers; held-out points on a
-   previous layer, if any, in a column of their own, as `recoat calibrate` reports them apart).
-   K = 1 is the shipped single-run map.
-   `recoat calibrate` fits the same maps for K = 2 .. 8 (its `window_mean_maps`, which the
-   predictor uses; calibrate_cli_test checks the two agree); this goes on to every K.
+1. Averaging K window seeds: the mean of K consecutive window seeds per calibration point
+   (seeds // K means per point, so with 6 seeds K = 4 uses the first 4), its rms error on the
+   grid and on the held-out points (first layers; held-out points on a previous layer, if any,
+   in columns of their own, as `recoat calibrate` reports them apart), under two maps:
+   - the calibration curve, fitted by least squares of the engine on the means of all the seeds
+     (what `recoat calibrate` fits since 2026-12-22, for one run and for K-run means alike: its
+     `window_offset`, `window_scale` and `window_mean_maps`; calibrate_cli_test checks the two
+     agree); this goes on to every K;
+   - a map fitted on the K-seed means themselves (how calibrate fitted each K before): flattened
+     by their scatter, most at K = 1 (regression dilution).
 2. A map with command terms, porosity = a + b * window + c (h/h0 - 1) + d (v/v0 - 1), fitted on
    every (point, seed) run: a b near 0 says one run adds nothing to what h and v already give.
 
@@ -62,14 +64,20 @@ def main():
     previous = points(doc, "validation", previous_layer=True)
     seeds = min(len(p["raw"]) for p in grid + held + previous)
 
-    print("K window seeds averaged | map fitted on K-seed means | grid rms pp | held-out rms pp"
-          + (" | held out on a previous layer, rms pp" if previous else ""))
+    all_means = [statistics.mean(p["raw"][:seeds]) for p in grid]
+    a0, b0 = least_squares([[1.0, m] for m in all_means], [p["engine"] for p in grid])
+    print(f"curve | {a0:.3f} + {b0:.3f} x window (fitted on the means of {seeds} seeds)\n")
+    print("K window seeds averaged | through the curve: grid rms pp | held-out rms pp"
+          + (" | held out on a previous layer, rms pp" if previous else "")
+          + " | map fitted on K-seed means | grid rms pp | held-out rms pp"
+          + (" | on a previous layer, rms pp" if previous else ""))
     for k in range(1, seeds + 1):
         means = lambda p: [statistics.mean(p["raw"][i:i + k]) for i in range(0, seeds - k + 1, k)]
         a, b = least_squares([[1.0, m] for p in grid for m in means(p)], [p["engine"] for p in grid for m in means(p)])
-        rms = lambda ps: 100 * math.sqrt(statistics.mean((a + b * m - p["engine"]) ** 2 for p in ps for m in means(p)))
-        print(f"{k} | {a:.3f} + {b:.3f} x window | {rms(grid):.2f} | {rms(held):.2f}"
-              + (f" | {rms(previous):.2f}" if previous else ""))
+        rms = lambda ps, a, b: 100 * math.sqrt(statistics.mean((a + b * m - p["engine"]) ** 2 for p in ps for m in means(p)))
+        row = lambda a, b: (f"{rms(grid, a, b):.2f} | {rms(held, a, b):.2f}"
+                            + (f" | {rms(previous, a, b):.2f}" if previous else ""))
+        print(f"{k} | {row(a0, b0)} | {a:.3f} + {b:.3f} x window | {row(a, b)}")
 
     basis = lambda p, r: [1.0, r, p["h"] / H0_MM - 1, p["v"] / V0_MM_S - 1]
     c = least_squares([basis(p, r) for p in grid for r in p["raw"]], [p["engine"] for p in grid for r in p["raw"]])
