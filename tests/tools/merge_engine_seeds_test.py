@@ -61,10 +61,15 @@ with tempfile.TemporaryDirectory() as tmp:
                         sweep("both", [3, 4, 5], {"overrides": ["process.layers=2"], "layers": "all"})],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "measures layers 'all'" in r.stderr, r.stderr
+    # A path that is not a sweep directory (a sweep's .json output, say) is named, not a traceback.
+    not_a_sweep = os.path.join(tmp, "sweep_output.json")
+    open(not_a_sweep, "w").write("{}")
+    r = subprocess.run([sys.executable, script, cal_path, out, not_a_sweep], capture_output=True, text=True)
+    assert r.returncode != 0 and "not a sweep directory" in r.stderr and "Traceback" not in r.stderr, r.stderr
     # A kept point on a previous layer takes that layer's seeds.
     cal["points"][0]["commands"].update(layer=1, substrate="previous_layer")
     json.dump(cal, open(cal_path, "w"))
     subprocess.run([sys.executable, script, cal_path, out, sweep("second_ok", [3, 4, 5], second)], check=True,
                    capture_output=True)
     assert json.load(open(out))["points"][0]["seeds"] == 5
-print("merge_engine_seeds: pooled mean and sd exact, overlap, unknown point and layer refused")
+print("merge_engine_seeds: pooled mean and sd exact, overlap, unknown point and layer, and a non-sweep path refused")

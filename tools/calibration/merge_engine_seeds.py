@@ -74,6 +74,8 @@ def main(argv):
     kept = {point_key(p): p for p in cal["points"]}
     for d in sweeps:
         path = os.path.join(d, "sweep.json")
+        if not os.path.isfile(path):
+            sys.exit("%s: not a sweep directory (no sweep.json in it)" % d)
         sweep = json.load(open(path))
         layer = sweep_layer(path, sweep)
         for sp in sweep["points"]:
