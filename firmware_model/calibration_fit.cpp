@@ -125,7 +125,6 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_raw(rows);
   std::vector<double> best_rise;
-  LinearMap best_curve;
   const int rise_seeds = std::min(window_seeds, substrate_rise_seeds);
   if (report) *report = {};
   const auto failed = [&](int i, int k, const std::string& where, PredictError e) {
@@ -169,7 +168,6 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       best = curve.residual_sd;
       best_raw = raw;
       best_rise = rise;
-      best_curve = curve;
       cal.silica_rolling_friction = mu_r;
       cal.window_offset = curve.offset;
       cal.window_scale = curve.scale;
@@ -193,9 +191,9 @@ Calibration fit_calibration(const std::vector<CalibrationPoint>& points, const W
       }
     Calibration::MeanMap& m = cal.mean_maps[std::size_t(K - 1)];
     m.runs = K;
-    m.offset = best_curve.offset;
-    m.scale = best_curve.scale;
-    m.residual_sd = mapped_residual_sd(best_curve, means, y_means);
+    m.offset = cal.window_offset;
+    m.scale = cal.window_scale;
+    m.residual_sd = mapped_residual_sd({cal.window_offset, cal.window_scale, 0.0}, means, y_means);
   }
   cal.valid = true;  // before the report: map_window applies the map only to a valid calibration
 
